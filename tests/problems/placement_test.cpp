@@ -4,10 +4,15 @@
 // §3.6, §4 and §5 (cvxopt; CSDP agrees to about 1e-4 relative).
 #include <cmath>
 #include <filesystem>
+#include <tuple>
+#include <iostream>
 
 #include <gtest/gtest.h>
 
 #include "analysis/placement/bessel_legendre_analysis.hpp"
+#include "analysis/placement/synthesis.hpp"
+#include "analysis/receptance/assignment.hpp"
+#include "analysis/receptance/spectrum.hpp"
 #include "problems/flexarm/flexarm.hpp"
 #include "sdp/sdpa_io.hpp"
 #include "sdp/solver.hpp"
@@ -143,6 +148,108 @@ TEST(PlacementTest, ExportedTc2AnalysisMatchesSpecInstance) {
   EXPECT_NEAR(mu_mine, mu_spec, 1e-6);  // both at the solver's 1e-8 gap
   EXPECT_NEAR(*r.margin, mu_spec, 1e-6);
   EXPECT_NEAR(mu_spec, 0.12826, 2e-5);  // CSDP 0.128264, cvxopt 0.128253
+}
+
+TEST(PlacementTest, DelayScaleIntervalsOfTheSpecTable) {
+  // §5 at (2,1), bisection to 2e-3: TC1 [0.1591, 1.9440] (true (0.1574, 1.9965)); TC2
+  // [≤0.05, 1.6221] (true (0, 1.6234)). Tolerance 5e-3: the bisection step plus the
+  // solver-dependent edge of the certificate. The certified interval must lie inside the true
+  // one (the certificate is sufficient).
+  const auto data = problems::flexarm::builtin_data();
+  const auto plant = problems::flexarm::model(data);
+  const auto delays = problems::flexarm::delays(data);
+  const pl::DelayScaleReport tc1 = pl::certified_delay_scale(plant, delays, gain(1));
+  ASSERT_TRUE(tc1.certified_at_one);
+  ASSERT_TRUE(tc1.lower && tc1.upper && tc1.lower_fail && tc1.upper_fail);
+  EXPECT_NEAR(*tc1.lower, 0.1591, 5e-3);
+  EXPECT_NEAR(*tc1.upper, 1.9440, 5e-3);
+  EXPECT_GT(*tc1.lower, 0.1574);
+  EXPECT_LT(*tc1.upper, 1.9965);
+  EXPECT_LE(*tc1.lower - *tc1.lower_fail, 2e-3);
+  const pl::DelayScaleReport tc2 = pl::certified_delay_scale(plant, delays, gain(2));
+  ASSERT_TRUE(tc2.certified_at_one);
+  ASSERT_TRUE(tc2.lower && tc2.upper && tc2.upper_fail);
+  EXPECT_LE(*tc2.lower, 0.05);
+  EXPECT_NEAR(*tc2.upper, 1.6221, 5e-3);
+  EXPECT_LT(*tc2.upper, 1.6234);
+}
+
+analysis::receptance::Assignment assignment(int test_case) {
+  const auto data = problems::flexarm::builtin_data();
+  const analysis::receptance::Receptance rec(problems::flexarm::model(data));
+  return analysis::receptance::assign(rec, problems::flexarm::delays(data),
+                                      data.test_case(test_case).poles);
+}
+
+TEST(PlacementSynthesisTest, FinslerFormAgreesWithDirectFormForFixedGain) {
+  // §6.1: for fixed k, Finsler's lemma is lossless in feasibility (the margins differ: t acts on
+  // the larger ξ_d). Both forms certify k = 0 and TC2 at (1,1); both fail on TC1 with Jensen
+  // (the structural obstruction of §1).
+  const std::tuple<int, int, int, bool> rows[] = {
+      {0, 1, 1, true}, {2, 1, 1, true}, {1, 0, 0, false}};
+  for (const auto& [tc, n1, n2, certified] : rows) {
+    SCOPED_TRACE(testing::Message() << "test case " << tc << " (" << n1 << "," << n2 << ")");
+    pl::AnalysisOptions o;
+    o.orders = {n1, n2};
+    const pl::AnalysisReport direct = pl::analyse(arm(), gain(tc), o);
+    const pl::FinslerReport fin = pl::finsler_analyse(arm(), gain(tc), o);
+    ASSERT_TRUE(direct.margin && fin.analysis.margin);
+    EXPECT_EQ(direct.certified(), certified);
+    EXPECT_EQ(fin.analysis.certified(), certified);
+    EXPECT_EQ(*fin.analysis.margin > 0, certified);
+    EXPECT_EQ(fin.analysis.xi_dim, direct.xi_dim + 4);  // dim_d = dim + n (§6.1)
+    EXPECT_EQ(fin.Y.rows(), direct.xi_dim + 4);
+    EXPECT_EQ(fin.Y.cols(), 4);
+  }
+}
+
+TEST(PlacementSynthesisTest, TestCase2FromUnstableK0) {
+  // §6.3: TC2 (assign −10 ± 20j), k0 unstable (1.383 ± 45.873j); (1,1) synthesis reaches a
+  // certified α = 3.942 (spectrum −3.949). Tolerance: the method is local and our SDP solver is
+  // not cvxopt, so 0.1 1/s on α; the assigned pair must stay to 1e-12.
+  const auto a = assignment(2);
+  pl::SynthesisOptions o;
+  o.orders = pl::LegendreOrders{1, 1};
+  o.sharpen_orders.reset();
+  const pl::SynthesisReport r = pl::synthesise(arm(), a.k0, a.V, o);
+  std::cout << "TC2: alpha " << r.alpha << " start " << r.start_alpha.value_or(-99) << " iterations "
+            << r.iterations << " sdps " << r.sdps << " seconds " << r.seconds << " stop "
+            << r.stop_reason << " k " << r.k.transpose() << "\n";
+  ASSERT_TRUE(r.certified);
+  ASSERT_TRUE(r.start_alpha.has_value());
+  EXPECT_NEAR(*r.start_alpha, -1.438, 0.02);
+  EXPECT_GE(r.alpha, 3.942 - 0.1);  // the spectrum check below bounds it from above
+  EXPECT_LE((a.system.G * r.k - a.system.y).norm(), 1e-12);
+  const auto data = problems::flexarm::builtin_data();
+  const auto spec = analysis::receptance::delayed_spectrum(problems::flexarm::model(data),
+                                                            problems::flexarm::delays(data), r.k);
+  ASSERT_TRUE(spec.count_verified()) << spec.note;
+  EXPECT_LT(spec.abscissa(), -r.alpha);  // the certificate is a lower bound on the decay rate
+}
+
+TEST(PlacementSynthesisTest, TestCase1AtTheRecommendedOrder) {
+  // §6.3: TC1 (assign −5 ± 38.177j), k0 stable (abscissa −1.985); the §6.3 rule picks (2,1)
+  // because (1,1) certifies only α*(k0) = 0.80. Spec: certified α 4.621 at (2,1); every
+  // unassigned root left of the assigned pair (α cannot exceed 5). Tolerance 0.15 1/s below.
+  const auto a = assignment(1);
+  pl::SynthesisOptions o;
+  o.sharpen_orders.reset();
+  const pl::SynthesisReport r = pl::synthesise(arm(), a.k0, a.V, o);
+  std::cout << "TC1: alpha " << r.alpha << " start " << r.start_alpha.value_or(-99) << " iterations "
+            << r.iterations << " sdps " << r.sdps << " seconds " << r.seconds << " stop "
+            << r.stop_reason << " rule " << r.orders_rule << " k " << r.k.transpose() << "\n";
+  ASSERT_TRUE(r.certified);
+  EXPECT_EQ(r.orders.n1, 2);
+  EXPECT_EQ(r.orders.n2, 1);
+  // Lower side only: above the spec's value is allowed (the spectrum bounds α from above).
+  EXPECT_GE(r.alpha, 4.621 - 0.15);
+  EXPECT_LT(r.alpha, 5.0);
+  EXPECT_LE((a.system.G * r.k - a.system.y).norm(), 1e-12);
+  const auto data = problems::flexarm::builtin_data();
+  const auto spec = analysis::receptance::delayed_spectrum(problems::flexarm::model(data),
+                                                            problems::flexarm::delays(data), r.k);
+  ASSERT_TRUE(spec.count_verified()) << spec.note;
+  EXPECT_LT(spec.abscissa(), -r.alpha);
 }
 
 }  // namespace

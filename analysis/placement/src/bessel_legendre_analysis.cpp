@@ -10,35 +10,25 @@
 #include <lmi/expression.hpp>
 #include <lmi/problem.hpp>
 
-namespace delaylmi::analysis::placement {
+#include "layout.hpp"
 
-namespace {
+namespace delaylmi::analysis::placement {
 
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 using lmi::Expr;
 using receptance::InvalidInput;
 
+namespace {
+
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// The selectors and the derived rows of §3.1–§3.2 for one (model, k, orders, α).
-struct Layout {
-  Index n = 0;                           // 2N
-  Index m = 0;                           // segments
-  Index dim = 0;                         // dim ξ
-  Index pdim = 0;                        // dim z = dim Ppos
-  std::vector<double> delta;             // δj
-  std::vector<int> order;                // Nj
-  std::vector<MatrixXd> E;               // E[0] = E_x, E[j] = x(t − ηj), n × dim
-  std::vector<std::vector<MatrixXd>> W;  // W[j][i] = w_{j+1,i}, n × dim
-  std::vector<std::vector<MatrixXd>> U;  // U[j][i]: block of w_{j+1,i} in z, n × pdim
-  MatrixXd Ux;                           // block of x in z, n × pdim
-  MatrixXd Abar;                         // Ā, n × dim
-  std::vector<std::vector<MatrixXd>> F;  // F[j][i], i = 0..Nj
-  MatrixXd H, G;                         // z = Hξ, ż = Gξ
-};
+}  // namespace
+
+namespace detail {
+
 
 MatrixXd selector(Index n, Index block, Index dim) {
   MatrixXd S = MatrixXd::Zero(n, dim);
@@ -90,11 +80,12 @@ Layout make_layout(const ScaledModel& model,
     }
   }
   // Velocity row Ā = (A0 + αT I) E_x + b r(k) with the exponential weights of §2.
-  const MatrixXd A = model.A0 + alpha * model.T * MatrixXd::Identity(n, n);
-  const MatrixXd r =
-      std::exp(alpha * model.tau_f) * (k.transpose() * model.Wf * L.E[slot(model.hf)]) +
-      std::exp(alpha * model.tau_g) * (k.transpose() * model.Wg * L.E[slot(model.hg)]);
-  L.Abar = A * L.E[0] + model.b * r;
+  L.A = model.A0 + alpha * model.T * MatrixXd::Identity(n, n);
+  L.slot_f = slot(model.hf);
+  L.slot_g = slot(model.hg);
+  L.weight_f = std::exp(alpha * model.tau_f);
+  L.weight_g = std::exp(alpha * model.tau_g);
+  L.Abar = L.A * L.E[0] + model.b * velocity_row(model, L, k);
   // F_{j,i} = E_{j−1} − (−1)^i E_j − 2 Σ_{p<i, i−p odd} (2p+1) W_{j,p}.
   for (Index j = 0; j < L.m; ++j) {
     const auto& Wj = L.W[static_cast<std::size_t>(j)];
@@ -120,48 +111,6 @@ Layout make_layout(const ScaledModel& model,
     }
   }
   return L;
-}
-
-MatrixXd he(const MatrixXd& X) { return X + X.transpose(); }
-Expr he(const Expr& X) { return lmi::He(X); }
-
-// Φ of §3.3, for M = lmi::Expr (the SDP) or MatrixXd (the a-posteriori check).
-template <class M>
-M assemble_phi(const Layout& L, const M& P, const std::vector<M>& S, const std::vector<M>& R) {
-  const MatrixXd Ht = L.H.transpose();
-  M phi = he(M(Ht * P * L.G));
-  const MatrixXd AbarT = L.Abar.transpose();
-  for (Index j = 0; j < L.m; ++j) {
-    const auto ju = static_cast<std::size_t>(j);
-    const MatrixXd& Ea = L.E[ju];
-    const MatrixXd& Eb = L.E[ju + 1];
-    const MatrixXd EaT = Ea.transpose();
-    const MatrixXd EbT = Eb.transpose();
-    phi += M(EaT * S[ju] * Ea);
-    phi -= M(EbT * S[ju] * Eb);
-    phi += M(AbarT * (L.delta[ju] * L.delta[ju] * R[ju]) * L.Abar);
-    for (int i = 0; i <= L.order[ju]; ++i) {
-      const MatrixXd& Fi = L.F[ju][static_cast<std::size_t>(i)];
-      const MatrixXd FiT = Fi.transpose();
-      phi -= M(FiT * ((2.0 * i + 1.0) * R[ju]) * Fi);
-    }
-  }
-  return phi;
-}
-
-// Ppos = P + blkdiag(0_n, ⊕_j ⊕_{i<Nj} (2i+1) δj S_j).
-template <class M>
-M assemble_ppos(const Layout& L, const M& P, const std::vector<M>& S) {
-  M ppos = P;
-  for (Index j = 0; j < L.m; ++j) {
-    const auto ju = static_cast<std::size_t>(j);
-    for (int i = 0; i < L.order[ju]; ++i) {
-      const MatrixXd& Ui = L.U[ju][static_cast<std::size_t>(i)];
-      const MatrixXd UiT = Ui.transpose();
-      ppos += M(UiT * (((2.0 * i + 1.0) * L.delta[ju]) * S[ju]) * Ui);
-    }
-  }
-  return ppos;
 }
 
 void validate(const ScaledModel& model, const VectorXd& k, const AnalysisOptions& o) {
@@ -191,33 +140,112 @@ void validate(const ScaledModel& model, const VectorXd& k, const AnalysisOptions
   }
 }
 
-struct Built {
-  lmi::Problem p;
-  Layout L;
-  lmi::Variable P, t;
-  std::vector<lmi::Variable> S, R;
-};
+MatrixXd psd_projection(const MatrixXd& X, double& clipped) {
+  const MatrixXd Xs = 0.5 * (X + X.transpose());
+  const Eigen::SelfAdjointEigenSolver<MatrixXd> es(Xs);
+  clipped = std::min(clipped, es.eigenvalues().minCoeff());
+  const VectorXd lam = es.eigenvalues().cwiseMax(0.0);
+  return es.eigenvectors() * lam.asDiagonal() * es.eigenvectors().transpose();
+}
 
-Built build(const ScaledModel& model, const VectorXd& k, const AnalysisOptions& o) {
-  validate(model, k, o);
-  Built b{lmi::Problem{}, make_layout(model, k, o.orders, o.alpha), {}, {}, {}, {}};
-  const Layout& L = b.L;
-  lmi::Problem& p = b.p;
-  b.P = p.symmetric(L.pdim, "P");
-  std::vector<Expr> S, R;
-  for (Index j = 0; j < L.m; ++j) {
-    b.S.push_back(p.symmetric(L.n, fmt::format("S{}", j + 1)));
-    b.R.push_back(p.symmetric(L.n, fmt::format("R{}", j + 1)));
-    S.push_back(b.S.back());
-    R.push_back(b.R.back());
+MatrixXd velocity_row(const ScaledModel& model, const Layout& L, const VectorXd& k) {
+  const auto f = static_cast<std::size_t>(L.slot_f);
+  const auto g = static_cast<std::size_t>(L.slot_g);
+  return L.weight_f * (k.transpose() * model.Wf * L.E[f]) +
+         L.weight_g * (k.transpose() * model.Wg * L.E[g]);
+}
+
+MatrixXd finsler_pad(const Layout& L) {
+  MatrixXd pad = MatrixXd::Zero(L.dim, L.dim + L.n);
+  pad.rightCols(L.dim).setIdentity();
+  return pad;
+}
+
+Layout finsler_layout(const Layout& L) {
+  if (L.finsler) return L;
+  const MatrixXd pad = finsler_pad(L);
+  Layout d = L;
+  d.finsler = true;
+  d.dim = L.dim + L.n;
+  for (auto& E : d.E) E = E * pad;
+  for (auto& row : d.W) {
+    for (auto& W : row) W = W * pad;
   }
-  b.t = p.scalar("t");
-  const Expr P = b.P;
-  const Expr phi = assemble_phi(L, P, S, R);
+  for (auto& row : d.F) {
+    for (auto& F : row) F = F * pad;
+  }
+  const MatrixXd Exdot = selector(L.n, 0, d.dim);
+  d.Abar = Exdot;
+  d.H = L.H * pad;
+  d.G = L.G * pad;
+  d.G.topRows(L.n) = Exdot;
+  return d;
+}
+
+MatrixXd finsler_constraint(const Layout& L) {
+  return L.Abar * finsler_pad(L) - selector(L.n, 0, L.dim + L.n);
+}
+
+Certificate certify_matrices(MatrixXd phi, MatrixXd ppos, double clipped, double rel_tol) {
+  Certificate c;
+  c.clipped = clipped;
+  phi = 0.5 * (phi + phi.transpose());
+  ppos = 0.5 * (ppos + ppos.transpose());
+  if (!phi.allFinite() || !ppos.allFinite()) return c;
+  c.max_eig_phi =
+      Eigen::SelfAdjointEigenSolver<MatrixXd>(phi, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
+  c.min_eig_ppos = Eigen::SelfAdjointEigenSolver<MatrixXd>(ppos, Eigen::EigenvaluesOnly)
+                       .eigenvalues()
+                       .minCoeff();
+  c.scale = std::max(phi.cwiseAbs().maxCoeff(), ppos.cwiseAbs().maxCoeff());
+  c.certified = c.max_eig_phi < -rel_tol * c.scale && c.min_eig_ppos > rel_tol * c.scale;
+  return c;
+}
+
+// §3.5: rebuild Φ and Ppos from P and the PSD projections of S_j, R_j.
+Certificate certify(const Layout& L,
+                    const MatrixXd& P,
+                    const std::vector<MatrixXd>& S,
+                    const std::vector<MatrixXd>& R,
+                    double rel_tol,
+                    const MatrixXd* slack) {
+  double clipped = 0;
+  const MatrixXd Ps = 0.5 * (P + P.transpose());
+  std::vector<MatrixXd> Sp, Rp;
+  for (const MatrixXd& X : S) Sp.push_back(psd_projection(X, clipped));
+  for (const MatrixXd& X : R) Rp.push_back(psd_projection(X, clipped));
+  MatrixXd phi = assemble_phi(L, Ps, Sp, Rp);
+  if (slack != nullptr) phi += *slack;
+  return certify_matrices(std::move(phi), assemble_ppos(L, Ps, Sp), clipped, rel_tol);
+}
+
+
+MarginVariables add_margin_variables(lmi::Problem& p, const Layout& L) {
+  MarginVariables v;
+  v.P = p.symmetric(L.pdim, "P");
+  for (Index j = 0; j < L.m; ++j) {
+    v.S.push_back(p.symmetric(L.n, fmt::format("S{}", j + 1)));
+    v.R.push_back(p.symmetric(L.n, fmt::format("R{}", j + 1)));
+  }
+  v.t = p.scalar("t");
+  return v;
+}
+
+void add_margin_constraints(lmi::Problem& p,
+                            const Layout& L,
+                            const MarginVariables& v,
+                            const Expr* slack,
+                            const AnalysisOptions& o) {
+  std::vector<Expr> S, R;
+  for (const auto& x : v.S) S.emplace_back(x);
+  for (const auto& x : v.R) R.emplace_back(x);
+  const Expr P = v.P;
+  Expr phi = assemble_phi(L, P, S, R);
+  if (slack != nullptr) phi += *slack;
   const Expr ppos = assemble_ppos(L, P, S);
   const auto pdim = static_cast<double>(L.pdim);
-  p.add("phi", lmi::times_identity(b.t, L.dim) - phi >= 0.0);     // t I − Φ ⪰ 0
-  p.add("ppos", ppos + lmi::times_identity(b.t, L.pdim) >= 0.0);  // Ppos + t I ⪰ 0
+  p.add("phi", lmi::times_identity(v.t, L.dim) - phi >= 0.0);     // t I − Φ ⪰ 0
+  p.add("ppos", ppos + lmi::times_identity(v.t, L.pdim) >= 0.0);  // Ppos + t I ⪰ 0
   p.add("trace_ppos", lmi::trace(ppos) == pdim);                  // tr(Ppos) = dim(Ppos)
   const double cap = o.trace_cap_factor * pdim;
   for (Index j = 0; j < L.m; ++j) {
@@ -230,43 +258,43 @@ Built build(const ScaledModel& model, const VectorXd& k, const AnalysisOptions& 
     p.add(fmt::format("S{}_trace_cap", j + 1), lmi::trace(S[ju]) <= cap);
     p.add(fmt::format("R{}_trace_cap", j + 1), lmi::trace(R[ju]) <= cap);
   }
-  p.add("t_lower", Expr(b.t) >= o.t_lower_bound);
-  p.minimize(b.t);
+  p.add("t_lower", Expr(v.t) >= o.t_lower_bound);
+  p.minimize(v.t);
+}
+
+MarginValues margin_values(const lmi::Result& r, const MarginVariables& v) {
+  MarginValues out;
+  if (!r.y) return out;
+  out.t = r.value(v.t)(0, 0);
+  out.P = r.value(v.P);
+  for (const auto& x : v.S) out.S.push_back(r.value(x));
+  for (const auto& x : v.R) out.R.push_back(r.value(x));
+  return out;
+}
+
+}  // namespace detail
+
+namespace {
+
+using detail::assemble_phi;
+using detail::assemble_ppos;
+using detail::certify;
+using detail::Layout;
+using detail::make_layout;
+using detail::validate;
+
+struct Built {
+  lmi::Problem p;
+  Layout L;
+  detail::MarginVariables v;
+};
+
+Built build(const ScaledModel& model, const VectorXd& k, const AnalysisOptions& o) {
+  validate(model, k, o);
+  Built b{lmi::Problem{}, make_layout(model, k, o.orders, o.alpha), {}};
+  b.v = detail::add_margin_variables(b.p, b.L);
+  detail::add_margin_constraints(b.p, b.L, b.v, nullptr, o);
   return b;
-}
-
-MatrixXd psd_projection(const MatrixXd& X, double& clipped) {
-  const MatrixXd Xs = 0.5 * (X + X.transpose());
-  const Eigen::SelfAdjointEigenSolver<MatrixXd> es(Xs);
-  clipped = std::min(clipped, es.eigenvalues().minCoeff());
-  const VectorXd lam = es.eigenvalues().cwiseMax(0.0);
-  return es.eigenvectors() * lam.asDiagonal() * es.eigenvectors().transpose();
-}
-
-// §3.5: rebuild Φ and Ppos from P and the PSD projections of S_j, R_j.
-Certificate certify(const Layout& L,
-                    const MatrixXd& P,
-                    const std::vector<MatrixXd>& S,
-                    const std::vector<MatrixXd>& R,
-                    double rel_tol) {
-  Certificate c;
-  const MatrixXd Ps = 0.5 * (P + P.transpose());
-  std::vector<MatrixXd> Sp, Rp;
-  for (const MatrixXd& X : S) Sp.push_back(psd_projection(X, c.clipped));
-  for (const MatrixXd& X : R) Rp.push_back(psd_projection(X, c.clipped));
-  MatrixXd phi = assemble_phi(L, Ps, Sp, Rp);
-  MatrixXd ppos = assemble_ppos(L, Ps, Sp);
-  phi = 0.5 * (phi + phi.transpose());
-  ppos = 0.5 * (ppos + ppos.transpose());
-  if (!phi.allFinite() || !ppos.allFinite()) return c;
-  c.max_eig_phi =
-      Eigen::SelfAdjointEigenSolver<MatrixXd>(phi, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
-  c.min_eig_ppos = Eigen::SelfAdjointEigenSolver<MatrixXd>(ppos, Eigen::EigenvaluesOnly)
-                       .eigenvalues()
-                       .minCoeff();
-  c.scale = std::max(phi.cwiseAbs().maxCoeff(), ppos.cwiseAbs().maxCoeff());
-  c.certified = c.max_eig_phi < -rel_tol * c.scale && c.min_eig_ppos > rel_tol * c.scale;
-  return c;
 }
 
 }  // namespace
@@ -327,10 +355,11 @@ AnalysisReport analyse(const ScaledModel& model,
   rep.message = r.message;
   rep.size = r.size;
   if (r.y) {
-    rep.margin = -r.value(b.t)(0, 0);
-    rep.P = r.value(b.P);
-    for (const auto& v : b.S) rep.S.push_back(r.value(v));
-    for (const auto& v : b.R) rep.R.push_back(r.value(v));
+    detail::MarginValues x = detail::margin_values(r, b.v);
+    rep.margin = -x.t;
+    rep.P = std::move(x.P);
+    rep.S = std::move(x.S);
+    rep.R = std::move(x.R);
     if (rep.P.allFinite()) {
       rep.certificate = certify(b.L, rep.P, rep.S, rep.R, options.certificate_rel_tol);
     }

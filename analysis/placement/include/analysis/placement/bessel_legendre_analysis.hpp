@@ -123,4 +123,30 @@ struct DecayRateReport {
                                                        const AnalysisOptions& options = {},
                                                        const DecayRateOptions& search = {});
 
+struct DelayScaleOptions {
+  double tolerance = 2e-3;  // bisection tolerance on c (spec §5)
+  double c_min = 0.01;      // smallest scale tested
+  double c_max = 20;        // largest scale tested
+};
+
+/// The certified delay-scale interval of spec §5: delays c·τf, c·τg, analysed with the time scale
+/// T = max(c·τmax, 1/ω_max) (the §5 fix for small delays). Searched from c = 1 outward by
+/// doubling/halving to c_max/c_min, then bisection; it assumes the certified set is an interval
+/// around 1 (the test at c = 1 must pass).
+struct DelayScaleReport {
+  bool certified_at_one = false;
+  std::optional<double> lower;       // smallest certified c found
+  std::optional<double> lower_fail;  // largest failed c below `lower` (nullopt: c_min passed)
+  std::optional<double> upper;       // largest certified c found
+  std::optional<double> upper_fail;  // smallest failed c above `upper` (nullopt: c_max passed)
+  int sdps = 0;
+  double seconds = 0;
+};
+
+[[nodiscard]] DelayScaleReport certified_delay_scale(const receptance::SecondOrderSystem& plant,
+                                                     const receptance::Delays& delays,
+                                                     const Eigen::VectorXd& k,
+                                                     const AnalysisOptions& options = {},
+                                                     const DelayScaleOptions& search = {});
+
 }  // namespace delaylmi::analysis::placement

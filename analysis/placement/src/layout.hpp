@@ -1,0 +1,152 @@
+#pragma once
+// Internal to analysis/placement: the selectors, derived rows and block formulas of spec
+// belotti_lmi_placement.md §3.1–§3.3 (direct form) and §6.1 (Finsler form), shared by the
+// analysis LMI and the synthesis. Not installed; include only from analysis/placement/src.
+
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include <analysis/placement/bessel_legendre_analysis.hpp>
+#include <lmi/expression.hpp>
+#include <lmi/problem.hpp>
+#include <lmi/solve.hpp>
+
+namespace delaylmi::analysis::placement::detail {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+using lmi::Expr;
+
+// The selectors and the derived rows of §3.1–§3.2 for one (model, k, orders, α).
+struct Layout {
+  Index n = 0;                           // 2N
+  Index m = 0;                           // segments
+  Index dim = 0;                         // dim ξ
+  Index pdim = 0;                        // dim z = dim Ppos
+  std::vector<double> delta;             // δj
+  std::vector<int> order;                // Nj
+  std::vector<MatrixXd> E;               // E[0] = E_x, E[j] = x(t − ηj), n × dim
+  std::vector<std::vector<MatrixXd>> W;  // W[j][i] = w_{j+1,i}, n × dim
+  std::vector<std::vector<MatrixXd>> U;  // U[j][i]: block of w_{j+1,i} in z, n × pdim
+  MatrixXd Ux;                           // block of x in z, n × pdim
+  MatrixXd Abar;                         // Ā, n × dim
+  std::vector<std::vector<MatrixXd>> F;  // F[j][i], i = 0..Nj
+  MatrixXd H, G;                         // z = Hξ, ż = Gξ
+  // The closed-loop data behind Ā (§2, §3.2): Ā = A E_x + b r(k).
+  MatrixXd A;             // A0 + αT I
+  Index slot_f = 0;       // block of x(t − hf) in ξ (0: x(t))
+  Index slot_g = 0;       // block of x(t − hg) in ξ
+  double weight_f = 1;    // e^{α τf}
+  double weight_g = 1;    // e^{α τg}
+  bool finsler = false;   // ξ_d = [ẋ; ξ] (§6.1): every block shifted by n, Ā = E_ẋ
+};
+
+/// n × dim selector of block `block` (blocks of size n).
+MatrixXd selector(Index n, Index block, Index dim);
+
+/// The direct-form layout of §3.1–§3.2 for gain k at decay rate α.
+Layout make_layout(const ScaledModel& model,
+                   const VectorXd& k,
+                   const LegendreOrders& orders,
+                   double alpha);
+
+/// r(k) of §3.2 (1 × dim of the direct layout L): e^{ατf} kᵀWf E_slot(f) + e^{ατg} kᵀWg E_slot(g).
+/// Linear in k.
+MatrixXd velocity_row(const ScaledModel& model, const Layout& L, const VectorXd& k);
+
+/// dim × (dim + n): ξ = pad · ξ_d for ξ_d = [ẋ; ξ].
+MatrixXd finsler_pad(const Layout& L);
+
+/// §6.1: the layout over ξ_d = [ẋ; ξ], in which Φ_d (assemble_phi) is Φ with Ā replaced by the
+/// selector E_ẋ; independent of k.
+Layout finsler_layout(const Layout& L);
+
+/// Ad = [−I, Ā] = Ā·pad − E_ẋ (n × dim_d): Ad ξ_d = 0 is ẋ = Ā ξ.
+MatrixXd finsler_constraint(const Layout& L);
+
+inline MatrixXd he(const MatrixXd& X) { return X + X.transpose(); }
+inline Expr he(const Expr& X) { return lmi::He(X); }
+
+// Φ of §3.3, for M = lmi::Expr (the SDP) or MatrixXd (the a-posteriori check).
+template <class M>
+M assemble_phi(const Layout& L, const M& P, const std::vector<M>& S, const std::vector<M>& R) {
+  const MatrixXd Ht = L.H.transpose();
+  M phi = he(M(Ht * P * L.G));
+  const MatrixXd AbarT = L.Abar.transpose();
+  for (Index j = 0; j < L.m; ++j) {
+    const auto ju = static_cast<std::size_t>(j);
+    const MatrixXd& Ea = L.E[ju];
+    const MatrixXd& Eb = L.E[ju + 1];
+    const MatrixXd EaT = Ea.transpose();
+    const MatrixXd EbT = Eb.transpose();
+    phi += M(EaT * S[ju] * Ea);
+    phi -= M(EbT * S[ju] * Eb);
+    phi += M(AbarT * (L.delta[ju] * L.delta[ju] * R[ju]) * L.Abar);
+    for (int i = 0; i <= L.order[ju]; ++i) {
+      const MatrixXd& Fi = L.F[ju][static_cast<std::size_t>(i)];
+      const MatrixXd FiT = Fi.transpose();
+      phi -= M(FiT * ((2.0 * i + 1.0) * R[ju]) * Fi);
+    }
+  }
+  return phi;
+}
+
+// Ppos = P + blkdiag(0_n, ⊕_j ⊕_{i<Nj} (2i+1) δj S_j).
+template <class M>
+M assemble_ppos(const Layout& L, const M& P, const std::vector<M>& S) {
+  M ppos = P;
+  for (Index j = 0; j < L.m; ++j) {
+    const auto ju = static_cast<std::size_t>(j);
+    for (int i = 0; i < L.order[ju]; ++i) {
+      const MatrixXd& Ui = L.U[ju][static_cast<std::size_t>(i)];
+      const MatrixXd UiT = Ui.transpose();
+      ppos += M(UiT * (((2.0 * i + 1.0) * L.delta[ju]) * S[ju]) * Ui);
+    }
+  }
+  return ppos;
+}
+
+
+/// The variables of the normalised margin SDP of §3.4.
+struct MarginVariables {
+  lmi::Variable P, t;
+  std::vector<lmi::Variable> S, R;
+};
+MarginVariables add_margin_variables(lmi::Problem& p, const Layout& L);
+
+/// §3.4 on layout L: t I − (Φ + slack) ⪰ 0, Ppos + t I ⪰ 0, tr(Ppos) = dim(Ppos), S_j, R_j ⪰ 0,
+/// trace caps, t ≥ t_lower_bound, minimise t. `slack` (may be null) is He(Y Ad) in the Finsler
+/// form.
+void add_margin_constraints(lmi::Problem& p,
+                            const Layout& L,
+                            const MarginVariables& v,
+                            const Expr* slack,
+                            const AnalysisOptions& o);
+
+struct MarginValues {
+  double t = 0;
+  MatrixXd P;
+  std::vector<MatrixXd> S, R;
+};
+/// The values at the returned point (empty P if the result has no point).
+MarginValues margin_values(const lmi::Result& r, const MarginVariables& v);
+
+void validate(const ScaledModel& model, const VectorXd& k, const AnalysisOptions& o);
+
+/// The PSD projection of the symmetric part of X; `clipped` becomes min(clipped, λmin(X)).
+MatrixXd psd_projection(const MatrixXd& X, double& clipped);
+
+/// §3.5 from assembled matrices: λmax(phi) < −rel·s and λmin(ppos) > rel·s.
+Certificate certify_matrices(MatrixXd phi, MatrixXd ppos, double clipped, double rel_tol);
+
+/// §3.5: rebuild Φ and Ppos of layout L (direct or Finsler) from P and the PSD projections of
+/// S_j, R_j; for the Finsler layout `slack` = He(Y Ad) is added to Φ_d.
+Certificate certify(const Layout& L,
+                    const MatrixXd& P,
+                    const std::vector<MatrixXd>& S,
+                    const std::vector<MatrixXd>& R,
+                    double rel_tol,
+                    const MatrixXd* slack = nullptr);
+
+}  // namespace delaylmi::analysis::placement::detail
