@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   delaylmi::cli::register_sdp(app);
   delaylmi::cli::register_reproduce(app);
   delaylmi::cli::register_receptance(app);
+  delaylmi::cli::register_place(app);
   delaylmi::cli::register_statespace(app);
   delaylmi::cli::register_teleop(app);
   try {

@@ -2,6 +2,7 @@
 // (problems/flexarm: M, C, K, B, τf = 0.04 s, τg = 0.05 s and the published gains of test cases
 // 1 and 2, Araújo et al., Appl. Sci. 11 (2021) 9907). Reference figures: the spec's tables of
 // §3.6, §4 and §5 (cvxopt; CSDP agrees to about 1e-4 relative).
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <tuple>
@@ -139,6 +140,22 @@ TEST(PlacementTest, ExportedTc2AnalysisMatchesSpecInstance) {
   std::filesystem::remove(out);
   const sdp::Problem spec = sdp::read_sdpa(std::filesystem::path(DELAYLMI_TEST_DATA_DIR) / "specs" /
                                            "tc2_analysis_21.dat-s");
+  // Structure: 177 scalars, LMI blocks [24, 16, 4, 4, 4, 4] and the linear rows (§3.3, §3.4).
+  EXPECT_EQ(mine.num_constraints(), spec.num_constraints());
+  const auto shape = [](const sdp::Problem& q) {
+    std::vector<Eigen::Index> sym;
+    Eigen::Index diag = 0;
+    for (const auto& blk : q.blocks) {
+      if (blk.kind == sdp::BlockKind::kDiagonal) {
+        diag += blk.size;
+      } else {
+        sym.push_back(blk.size);
+      }
+    }
+    std::sort(sym.begin(), sym.end());
+    return std::make_pair(sym, diag);
+  };
+  EXPECT_EQ(shape(mine), shape(spec));
   const sdp::Result a = sdp::solve(mine);
   const sdp::Result b = sdp::solve(spec);
   ASSERT_EQ(a.status, sdp::Status::kOptimal) << a.info.message;

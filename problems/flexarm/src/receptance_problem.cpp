@@ -101,7 +101,7 @@ ReceptanceProblem parse_receptance_problem(std::string_view toml_text,
   }
   const Reader r{std::string(source)};
   reject_unknown(
-      r, root, "", {"name", "plant", "receptance", "feedback", "design", "spectrum", "check"});
+      r, root, "", {"name", "plant", "receptance", "feedback", "design", "spectrum", "check", "placement"});
   const View top(&root);
   ReceptanceProblem p;
   p.name = top["name"].value_or(std::string(source));
@@ -256,6 +256,66 @@ ReceptanceProblem parse_receptance_problem(std::string_view toml_text,
         r.fail(fmt::format("check.k[{}]", i),
                fmt::format("expected 2N = {} entries [f..., g...]", 2 * n));
       p.check_gains.push_back(std::move(k));
+    }
+  }
+  if (const View pc = top["placement"]; pc) {
+    if (!pc.is_table()) r.fail("placement", "expected a table");
+    reject_unknown(r,
+                   *pc.as_table(),
+                   "placement.",
+                   {"method",
+                    "orders",
+                    "sharpen",
+                    "max_iterations",
+                    "wall_seconds",
+                    "alpha_goal",
+                    "ms_constraint",
+                    "y_box"});
+    auto& s = p.placement;
+    if (pc["method"]) {
+      const auto m = pc["method"].value<std::string>();
+      if (!m || *m != "lmi") r.fail("placement.method", "expected \"lmi\"");
+      s.method = *m;
+    }
+    const auto orders = [&](View v, std::string_view key) {
+      const auto x = r.vector(v, key);
+      if (x.size() != 2 || x[0] != std::floor(x[0]) || x[1] != std::floor(x[1]) || x[0] < 0 ||
+          x[1] < 0 || x[0] > 8 || x[1] > 8) {
+        r.fail(key, "expected [N1, N2], integers 0..8 (e.g. [2, 1])");
+      }
+      return std::array<int, 2>{static_cast<int>(x[0]), static_cast<int>(x[1])};
+    };
+    if (const View o = pc["orders"]; o) {
+      if (o.value<std::string>()) {
+        if (*o.value<std::string>() != "auto") r.fail("placement.orders", "expected \"auto\" or [N1, N2]");
+        s.orders.reset();
+      } else {
+        s.orders = orders(o, "placement.orders");
+      }
+    }
+    if (const View o = pc["sharpen"]; o) {
+      if (const auto b = o.value<bool>()) {
+        if (*b) r.fail("placement.sharpen", "expected false or [N1, N2]");
+        s.sharpen.reset();
+      } else {
+        s.sharpen = orders(o, "placement.sharpen");
+      }
+    }
+    if (pc["max_iterations"])
+      s.max_iterations = r.integer(pc["max_iterations"], "placement.max_iterations", 0);
+    if (pc["wall_seconds"]) {
+      s.wall_seconds = r.number(pc["wall_seconds"], "placement.wall_seconds");
+      if (!(s.wall_seconds > 0)) r.fail("placement.wall_seconds", "expected a number > 0");
+    }
+    s.alpha_goal = r.optional_number(pc["alpha_goal"], "placement.alpha_goal");
+    if (pc["ms_constraint"]) {
+      const auto b = pc["ms_constraint"].value<bool>();
+      if (!b) r.fail("placement.ms_constraint", "expected true or false");
+      s.ms_constraint = *b;
+    }
+    if (pc["y_box"]) {
+      s.y_box = r.number(pc["y_box"], "placement.y_box");
+      if (!(s.y_box > 0)) r.fail("placement.y_box", "expected a number > 0");
     }
   }
   return p;

@@ -9,6 +9,7 @@
 /// measured and must be supplied (e.g. from a modal fit). The delayed spectrum needs M, C, K and
 /// is not available from measurements; stability is then judged by the Nyquist winding alone.
 
+#include <array>
 #include <complex>
 #include <filesystem>
 #include <optional>
@@ -21,6 +22,19 @@
 #include "analysis/receptance/spectrum.hpp"
 
 namespace delaylmi::problems::flexarm {
+
+/// The `[placement]` table, read by `delaylmi place` (the LMI design of
+/// belotti_lmi_placement.md). Orders are Legendre orders (N1, N2) per delay segment.
+struct PlacementSettings {
+  std::string method = "lmi";                 // the only method
+  std::optional<std::array<int, 2>> orders;   // nullopt ("auto"): the spec's §6.3 rule
+  std::optional<std::array<int, 2>> sharpen = std::array<int, 2>{2, 1};  // false: none
+  int max_iterations = 100;
+  double wall_seconds = 600;
+  std::optional<double> alpha_goal;
+  bool ms_constraint = false;  // impose design.Ms in the synthesis steps
+  double y_box = 1e3;
+};
 
 /// A parsed problem file.
 struct ReceptanceProblem {
@@ -37,6 +51,7 @@ struct ReceptanceProblem {
   analysis::receptance::SpectrumSettings spectrum;
   analysis::receptance::FrequencyGrid report_grid{.step = 0.01};
   std::vector<std::vector<double>> check_gains;  // [check] k: extra gains to analyse
+  PlacementSettings placement;                   // [placement] (optional)
 };
 
 /// Parses a problem file; relative paths inside (the receptance CSV) are relative to `base`.

@@ -1,0 +1,294 @@
+// `delaylmi place FILE`: the LMI pole placement of belotti_lmi_placement.md on a receptance
+// problem file. The receptance stage assigns the poles (k0, V); the LMI synthesis picks kr so
+// that every other root of the delayed loop is certified left of −α; the design is checked by
+// the spectrum of the delayed closed loop, Ms and the Nyquist winding.
+#include <chrono>
+#include <cmath>
+#include <complex>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <fmt/core.h>
+#include <nlohmann/json.hpp>
+
+#include "analysis/placement/bessel_legendre_analysis.hpp"
+#include "analysis/placement/synthesis.hpp"
+#include "analysis/receptance/assignment.hpp"
+#include "analysis/receptance/invalid_input.hpp"
+#include "analysis/receptance/loop_gain.hpp"
+#include "analysis/receptance/spectrum.hpp"
+#include "commands/commands.hpp"
+#include "commands/gain_report.hpp"
+#include "problems/flexarm/receptance_problem.hpp"
+
+namespace delaylmi::cli {
+namespace {
+
+namespace rc = analysis::receptance;
+namespace pl = analysis::placement;
+using nlohmann::json;
+
+struct Overrides {
+  std::string orders;  // "auto" or "N1,N2"
+  std::optional<int> max_iterations;
+  std::optional<double> wall_seconds;
+  bool ms_constraint = false;
+};
+
+std::optional<pl::LegendreOrders> parse_orders(const std::string& text) {
+  int a = 0, b = 0;
+  char comma = 0;
+  std::istringstream in(text);
+  if (!(in >> a >> comma >> b) || comma != ',' || !in.eof() || a < 0 || b < 0 || a > 8 || b > 8)
+    return std::nullopt;
+  return pl::LegendreOrders{a, b};
+}
+
+std::string show_orders(const pl::LegendreOrders& o) { return fmt::format("({},{})", o.n1, o.n2); }
+
+json root_json(const GainReport& g) {
+  if (!g.spectrum || g.spectrum->roots.empty()) return nullptr;
+  const auto s = g.spectrum->roots[0].s;
+  return json{s.real(), s.imag()};
+}
+
+int run(const std::string& file, const std::string& json_path, const Overrides& ov) {
+  auto p = problems::flexarm::load_receptance_problem(file);
+  if (!p.plant) {
+    throw rc::InvalidInput(fmt::format(
+        "{}: delaylmi place needs the plant matrices (plant.model or M, C, K, B): the LMI "
+        "synthesis is built from the system matrices, measured receptances are not enough",
+        file));
+  }
+  const auto& ps = p.placement;
+  pl::SynthesisOptions o;
+  if (ps.orders) o.orders = pl::LegendreOrders{(*ps.orders)[0], (*ps.orders)[1]};
+  if (ps.sharpen) {
+    o.sharpen_orders = pl::LegendreOrders{(*ps.sharpen)[0], (*ps.sharpen)[1]};
+  } else {
+    o.sharpen_orders.reset();
+  }
+  o.max_iterations = ov.max_iterations.value_or(ps.max_iterations);
+  o.wall_seconds = ov.wall_seconds.value_or(ps.wall_seconds);
+  o.alpha_goal = ps.alpha_goal;
+  o.y_box = ps.y_box;
+  if (!ov.orders.empty()) {
+    if (ov.orders == "auto") {
+      o.orders.reset();
+    } else {
+      o.orders = parse_orders(ov.orders);
+      if (!o.orders)
+        throw rc::InvalidInput(
+            fmt::format("--orders {}: expected auto or N1,N2 (integers 0..8)", ov.orders));
+    }
+  }
+  const rc::Receptance rec(*p.plant);
+  const rc::Assignment a = rc::assign(rec, p.delays, p.poles);
+  if (a.V.cols() == 0) {
+    throw rc::InvalidInput(fmt::format(
+        "{}: {} assigned poles fix all 2N = {} gains: nothing is left for the LMI stage",
+        file,
+        a.system.poles.size(),
+        a.k0.size()));
+  }
+  const bool use_ms = ov.ms_constraint || ps.ms_constraint;
+  const rc::LoopGainGrid report(rec, p.delays, p.report_grid);
+  if (use_ms) {
+    const rc::LoopGainGrid grid(rec, p.delays, rc::FrequencyGrid{});
+    o.ms = pl::MsConstraint{.target = p.design.target_ms, .rows = grid.rows()};
+  }
+  const pl::ScaledModel model = pl::ScaledModel::build(*p.plant, p.delays);
+  const bool print = json_path != "-";
+
+  if (print) {
+    fmt::print("problem: {}\n", p.name);
+    fmt::print("method: LMI placement (Bessel-Legendre LK functional, Finsler synthesis; spec "
+               "belotti_lmi_placement.md)\n");
+    fmt::print("plant N = {}, tau_f = {} s, tau_g = {} s; time scale T = {} s\n",
+               p.plant->dofs(),
+               p.delays.tau_f,
+               p.delays.tau_g,
+               model.T);
+    fmt::print("targets: ");
+    for (std::size_t i = 0; i < a.system.poles.size(); ++i)
+      fmt::print("{}{}", i ? ", " : "", show(a.system.poles[i]));
+    fmt::print("; free parameters kr: {}; Ms constraint: {}\n\n",
+               a.V.cols(),
+               use_ms ? fmt::format("Ms <= {}", p.design.target_ms) : std::string("off"));
+  }
+  const GainReport g0 = analyse("k0", a.k0, rec, p.delays, a, report, p);
+  if (print) print_gain(g0, p.design.target_ms);
+
+  const pl::SynthesisReport s = pl::synthesise(model, a.k0, a.V, o);
+  const GainReport gk = analyse("k (LMI)", s.k, rec, p.delays, a, report, p);
+  const double gk_residual = (a.system.G * s.k - a.system.y).norm();
+  const auto& fa = s.final_analysis;
+  const double abscissa = gk.spectrum ? gk.spectrum->abscissa() : std::nan("");
+
+  if (print) {
+    fmt::print("\nsynthesis: orders {} ({}); start alpha*(k0) = {}\n",
+               show_orders(s.orders),
+               s.orders_rule,
+               s.start_alpha ? fmt::format("{:.4f} 1/s", *s.start_alpha) : std::string("none"));
+    fmt::print("  {:>4}  {:>9}  {:>7}  {:>11}  {:>11}  {:>5}  {:>6}  {:>8}\n",
+               "iter", "alpha", "step", "t_A", "t_B", "beta", "raises", "time s");
+    for (const auto& h : s.history) {
+      fmt::print("  {:>4}  {:>9.4f}  {:>7.4f}  {:>11.3e}  {:>11.3e}  {:>5}  {:>6}  {:>8.2f}\n",
+                 h.iteration,
+                 h.alpha,
+                 h.step,
+                 h.t_a.value_or(std::nan("")),
+                 h.t_b.value_or(std::nan("")),
+                 h.beta ? fmt::format("{:g}", *h.beta) : std::string("-"),
+                 h.raises,
+                 h.seconds);
+    }
+    fmt::print("  stop: {}; {} iterations, {} SDPs, {:.2f} s\n\n",
+               s.stop_reason,
+               s.iterations,
+               s.sdps,
+               s.seconds);
+    print_gain(gk, p.design.target_ms);
+    fmt::print("  kr = {}; |G k - y| = {:.2e}\n", show_vector(s.kr), gk_residual);
+    fmt::print("  certificate at alpha = {:.4f} 1/s, orders {}: {} (margin mu = {}, lambda_max(Phi) "
+               "= {:.3e}, lambda_min(Ppos) = {:.3e})\n",
+               s.alpha,
+               show_orders(s.orders),
+               s.certified ? "CERTIFIED" : "NOT certified",
+               fa.margin ? fmt::format("{:.3e}", *fa.margin) : std::string("-"),
+               fa.certificate.max_eig_phi,
+               fa.certificate.min_eig_ppos);
+    if (s.sharpened_alpha && s.sharpen_orders)
+      fmt::print("  sharpened: alpha*(k) = {:.4f} 1/s at orders {}\n",
+                 *s.sharpened_alpha,
+                 show_orders(*s.sharpen_orders));
+    fmt::print("  certified decay rate {:.4f} vs true -max Re s = {:.4f} (rightmost root {})\n",
+               std::max(s.alpha, s.sharpened_alpha.value_or(s.alpha)),
+               -abscissa,
+               gk.spectrum && !gk.spectrum->roots.empty() ? show(gk.spectrum->roots[0].s)
+                                                          : std::string("-"));
+  }
+
+  // [check] gains (e.g. the published robust gain): certified α at the design order.
+  json checks = json::array();
+  for (std::size_t i = 0; i < p.check_gains.size(); ++i) {
+    const Eigen::VectorXd k = Eigen::Map<const Eigen::VectorXd>(
+        p.check_gains[i].data(), static_cast<Eigen::Index>(p.check_gains[i].size()));
+    const GainReport g = analyse(fmt::format("check k[{}]", i), k, rec, p.delays, a, report, p);
+    pl::AnalysisOptions ao;
+    ao.orders = s.orders;
+    const pl::DecayRateReport d = pl::max_certified_decay_rate(model, k, ao);
+    if (print) {
+      fmt::print("\n");
+      print_gain(g, p.design.target_ms);
+      fmt::print("  certified alpha at orders {}: {}\n",
+                 show_orders(s.orders),
+                 d.alpha ? fmt::format("{:.4f} 1/s", *d.alpha) : std::string("none"));
+    }
+    json c = gain_json(g);
+    c["certified_alpha"] = d.alpha ? json(*d.alpha) : json(nullptr);
+    checks.push_back(c);
+  }
+
+  const bool ok = s.certified && gk.stable() && (!use_ms || gk.robustness.ms <= p.design.target_ms);
+  if (print) {
+    fmt::print("\nresult: {}\n",
+               ok ? "certified design, confirmed by the spectrum"
+                  : (s.certified ? (gk.stable() ? "certified, but Ms above the target"
+                                                : "certificate contradicts the spectrum: "
+                                                  "REPORT THIS")
+                                 : "no certified design"));
+  }
+  json history = json::array();
+  for (const auto& h : s.history) {
+    history.push_back({{"iteration", h.iteration},
+                       {"alpha", h.alpha},
+                       {"step", h.step},
+                       {"t_A", h.t_a ? json(*h.t_a) : json(nullptr)},
+                       {"t_B", h.t_b ? json(*h.t_b) : json(nullptr)},
+                       {"beta", h.beta ? json(*h.beta) : json(nullptr)},
+                       {"raises", h.raises},
+                       {"kr", to_json(h.kr)},
+                       {"seconds", h.seconds}});
+  }
+  json out{{"name", p.name},
+           {"method", "lmi"},
+           {"k0", to_json(a.k0)},
+           {"k", to_json(s.k)},
+           {"kr", to_json(s.kr)},
+           {"certified", s.certified},
+           {"certified_alpha", s.alpha},
+           {"sharpened_alpha", s.sharpened_alpha ? json(*s.sharpened_alpha) : json(nullptr)},
+           {"margin", fa.margin ? json(*fa.margin) : json(nullptr)},
+           {"max_eig_phi", fa.certificate.max_eig_phi},
+           {"min_eig_ppos", fa.certificate.min_eig_ppos},
+           {"orders", {s.orders.n1, s.orders.n2}},
+           {"orders_rule", s.orders_rule},
+           {"start_alpha", s.start_alpha ? json(*s.start_alpha) : json(nullptr)},
+           {"rightmost_root", root_json(gk)},
+           {"abscissa", std::isfinite(abscissa) ? json(abscissa) : json(nullptr)},
+           {"stable", gk.stable()},
+           {"Ms", gk.robustness.ms},
+           {"Ms_target", p.design.target_ms},
+           {"Ms_constraint", use_ms},
+           {"winding", gk.robustness.winding},
+           {"assigned_residual", gk_residual},
+           {"iterations", s.iterations},
+           {"sdps", s.sdps},
+           {"seconds", s.seconds},
+           {"stop_reason", s.stop_reason},
+           {"history", history},
+           {"k0_analysis", gain_json(g0)},
+           {"k_analysis", gain_json(gk)},
+           {"checks", checks}};
+  if (!json_path.empty()) {
+    if (json_path == "-") {
+      std::cout << out.dump(2) << '\n';
+    } else {
+      std::ofstream f(json_path);
+      if (!f) throw CLI::Error("PlaceError", "cannot write " + json_path, kExitFailure);
+      f << out.dump(2) << '\n';
+    }
+  }
+  return ok ? kExitOk : kExitFailure;
+}
+
+}  // namespace
+
+void register_place(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "place",
+      "LMI pole placement with a certificate for every unassigned root of the delayed loop "
+      "(receptance stage k = k0 + V kr, then a Bessel-Legendre LK synthesis of kr)");
+  struct Options {
+    std::string file, json;
+    Overrides ov;
+  };
+  auto opts = std::make_shared<Options>();
+  cmd->add_option("FILE", opts->file, "TOML problem file (as for delaylmi receptance, plus an "
+                                      "optional [placement] table; see README)")
+      ->required();
+  cmd->add_option("--json", opts->json, "Write the results as JSON to this file ('-': stdout only)");
+  cmd->add_option("--orders", opts->ov.orders, "Legendre orders N1,N2 or auto (placement.orders)");
+  cmd->add_option("--max-iterations", opts->ov.max_iterations, "placement.max_iterations");
+  cmd->add_option("--wall-seconds", opts->ov.wall_seconds, "placement.wall_seconds");
+  cmd->add_flag("--ms-constraint", opts->ov.ms_constraint, "Impose design.Ms in the synthesis");
+  cmd->callback([opts] {
+    int code = kExitOk;
+    try {
+      code = run(opts->file, opts->json, opts->ov);
+    } catch (const std::invalid_argument& e) {
+      fmt::print(stderr, "error: {}\n", e.what());
+      throw CLI::RuntimeError(kExitInvalidInput);
+    }
+    if (code != kExitOk) throw CLI::RuntimeError(code);
+  });
+}
+
+}  // namespace delaylmi::cli
