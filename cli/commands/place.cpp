@@ -24,6 +24,7 @@
 #include "analysis/receptance/loop_gain.hpp"
 #include "analysis/receptance/spectrum.hpp"
 #include "commands/commands.hpp"
+#include "lmi/solve.hpp"
 #include "commands/gain_report.hpp"
 #include "problems/flexarm/receptance_problem.hpp"
 
@@ -39,6 +40,7 @@ struct Overrides {
   std::optional<int> max_iterations;
   std::optional<double> wall_seconds;
   bool ms_constraint = false;
+  std::string solver;  // overrides placement.solver
 };
 
 std::optional<pl::LegendreOrders> parse_orders(const std::string& text) {
@@ -78,6 +80,7 @@ int run(const std::string& file, const std::string& json_path, const Overrides& 
   o.wall_seconds = ov.wall_seconds.value_or(ps.wall_seconds);
   o.alpha_goal = ps.alpha_goal;
   o.y_box = ps.y_box;
+  o.analysis.solve.backend = lmi::parse_backend(ov.solver.empty() ? ps.solver : ov.solver);
   if (!ov.orders.empty()) {
     if (ov.orders == "auto") {
       o.orders.reset();
@@ -118,9 +121,10 @@ int run(const std::string& file, const std::string& json_path, const Overrides& 
     fmt::print("targets: ");
     for (std::size_t i = 0; i < a.system.poles.size(); ++i)
       fmt::print("{}{}", i ? ", " : "", show(a.system.poles[i]));
-    fmt::print("; free parameters kr: {}; Ms constraint: {}\n\n",
+    fmt::print("; free parameters kr: {}; Ms constraint: {}; SDP solver: {}\n\n",
                a.V.cols(),
-               use_ms ? fmt::format("Ms <= {}", p.design.target_ms) : std::string("off"));
+               use_ms ? fmt::format("Ms <= {}", p.design.target_ms) : std::string("off"),
+               lmi::to_string(o.analysis.solve.backend));
   }
   const GainReport g0 = analyse("k0", a.k0, rec, p.delays, a, report, p);
   if (print) print_gain(g0, p.design.target_ms);
@@ -136,15 +140,16 @@ int run(const std::string& file, const std::string& json_path, const Overrides& 
                show_orders(s.orders),
                s.orders_rule,
                s.start_alpha ? fmt::format("{:.4f} 1/s", *s.start_alpha) : std::string("none"));
-    fmt::print("  {:>4}  {:>9}  {:>7}  {:>11}  {:>11}  {:>5}  {:>6}  {:>8}\n",
-               "iter", "alpha", "step", "t_A", "t_B", "beta", "raises", "time s");
+    fmt::print("  {:>4}  {:>9}  {:>7}  {:>11}  {:>11}  {:<14}  {:>5}  {:>6}  {:>8}\n",
+               "iter", "alpha", "step", "t_A", "t_B", "B status", "beta", "raises", "time s");
     for (const auto& h : s.history) {
-      fmt::print("  {:>4}  {:>9.4f}  {:>7.4f}  {:>11.3e}  {:>11.3e}  {:>5}  {:>6}  {:>8.2f}\n",
+      fmt::print("  {:>4}  {:>9.4f}  {:>7.4f}  {:>11.3e}  {:>11.3e}  {:<14}  {:>5}  {:>6}  {:>8.2f}\n",
                  h.iteration,
                  h.alpha,
                  h.step,
                  h.t_a.value_or(std::nan("")),
                  h.t_b.value_or(std::nan("")),
+                 h.b_status,
                  h.beta ? fmt::format("{:g}", *h.beta) : std::string("-"),
                  h.raises,
                  h.seconds);
@@ -196,14 +201,29 @@ int run(const std::string& file, const std::string& json_path, const Overrides& 
     checks.push_back(c);
   }
 
-  const bool ok = s.certified && gk.stable() && (!use_ms || gk.robustness.ms <= p.design.target_ms);
+  // The certificate says every unassigned root has Re s < −α: stability needs α > 0; the
+  // spectrum must agree with it whatever the sign of α.
+  const bool certified_stable = s.certified && s.alpha > 0;
+  const bool contradiction = s.certified && std::isfinite(abscissa) && !(abscissa < -s.alpha);
+  const bool ms_ok = !use_ms || gk.robustness.ms <= p.design.target_ms;
+  const bool ok = certified_stable && gk.stable() && ms_ok && !contradiction;
   if (print) {
-    fmt::print("\nresult: {}\n",
-               ok ? "certified design, confirmed by the spectrum"
-                  : (s.certified ? (gk.stable() ? "certified, but Ms above the target"
-                                                : "certificate contradicts the spectrum: "
-                                                  "REPORT THIS")
-                                 : "no certified design"));
+    std::string verdict;
+    if (contradiction) {
+      verdict = "the certificate contradicts the spectrum: please report this";
+    } else if (ok) {
+      verdict = "certified stable design, confirmed by the spectrum";
+    } else if (certified_stable && !ms_ok) {
+      verdict = "certified stable design, but Ms above the target";
+    } else if (certified_stable) {
+      verdict = "certified, but the spectrum check failed (root count not verified)";
+    } else if (s.certified) {
+      verdict = fmt::format(
+          "no stability certificate: certified only that every root has Re s < {:.4f}", -s.alpha);
+    } else {
+      verdict = "no certified design";
+    }
+    fmt::print("\nresult: {}\n", verdict);
   }
   json history = json::array();
   for (const auto& h : s.history) {
@@ -214,15 +234,21 @@ int run(const std::string& file, const std::string& json_path, const Overrides& 
                        {"t_B", h.t_b ? json(*h.t_b) : json(nullptr)},
                        {"beta", h.beta ? json(*h.beta) : json(nullptr)},
                        {"raises", h.raises},
+                       {"b_status", h.b_status},
+                       {"b_certified", h.b_certified},
+                       {"ms_rows", h.ms_rows},
+                       {"min_distance", h.min_distance ? json(*h.min_distance) : json(nullptr)},
                        {"kr", to_json(h.kr)},
                        {"seconds", h.seconds}});
   }
   json out{{"name", p.name},
            {"method", "lmi"},
+           {"solver", lmi::to_string(o.analysis.solve.backend)},
            {"k0", to_json(a.k0)},
            {"k", to_json(s.k)},
            {"kr", to_json(s.kr)},
            {"certified", s.certified},
+           {"certified_stable", certified_stable},
            {"certified_alpha", s.alpha},
            {"sharpened_alpha", s.sharpened_alpha ? json(*s.sharpened_alpha) : json(nullptr)},
            {"margin", fa.margin ? json(*fa.margin) : json(nullptr)},
@@ -278,6 +304,7 @@ void register_place(CLI::App& app) {
   cmd->add_option("--orders", opts->ov.orders, "Legendre orders N1,N2 or auto (placement.orders)");
   cmd->add_option("--max-iterations", opts->ov.max_iterations, "placement.max_iterations");
   cmd->add_option("--wall-seconds", opts->ov.wall_seconds, "placement.wall_seconds");
+  cmd->add_option("--solver", opts->ov.solver, "SDP backend: delaylmi (default), csdp or sdpa");
   cmd->add_flag("--ms-constraint", opts->ov.ms_constraint, "Impose design.Ms in the synthesis");
   cmd->callback([opts] {
     int code = kExitOk;

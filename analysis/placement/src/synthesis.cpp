@@ -62,10 +62,14 @@ void fill_values(AnalysisReport& rep, const lmi::Result& r, const detail::Margin
   rep.R = std::move(x.R);
 }
 
-// b⁺ = bᵀ/(bᵀb) and Π = I − b bᵀ/(bᵀb).
+// b⁺ = bᵀ/(bᵀb) and Π = I − b bᵀ/(bᵀb) = Nᵀ N, N ((n−1) × n) an orthonormal basis of b⊥.
+// Step B parametrises ZΠ as Z̃ N with Z̃ = Z Nᵀ (dim_d × (n−1)): the same set of Y, without the
+// dim_d directions of Z along b that never enter the LMI (they make the SDP's constraints
+// linearly dependent).
 struct Split {
   MatrixXd b_plus;  // 1 × n
   MatrixXd Pi;      // n × n
+  MatrixXd N;       // (n − 1) × n
 };
 
 Split rank_one_split(const VectorXd& b) {
@@ -74,6 +78,8 @@ Split rank_one_split(const VectorXd& b) {
   Split s;
   s.b_plus = b.transpose() / bb;
   s.Pi = MatrixXd::Identity(b.size(), b.size()) - b * b.transpose() / bb;
+  const Eigen::SelfAdjointEigenSolver<MatrixXd> es(s.Pi);  // eigenvalues 0, 1, …, 1 (ascending)
+  s.N = es.eigenvectors().rightCols(b.size() - 1).transpose();
   return s;
 }
 
@@ -81,6 +87,7 @@ Split rank_one_split(const VectorXd& b) {
 struct StepB {
   AnalysisReport analysis;  // margin t_B = −μ, certificate of the Finsler matrix at kr′
   VectorXd kr;              // kr′ (empty if the solver returned no point)
+  int ms_rows = 0;
 };
 
 struct MsData {
@@ -108,35 +115,48 @@ StepB step_b(const ScaledModel& model,
   const Split sp = rank_one_split(model.b);
   lmi::Problem p;
   const detail::MarginVariables v = detail::add_margin_variables(p, Ld);
-  const lmi::Variable Z = p.full(Ld.dim, L0.n, "Z");
+  const lmi::Variable Z = p.full(Ld.dim, L0.n - 1, "Z");
   const lmi::Variable kr = p.full(V.cols(), 1, "kr");
   const Expr Ze = Z;
   const Expr kre = kr;
-  // Y Ad(kr) = y b⁺ Ad0 + Z Π Ad0 + Σ_l kr_l y r_l  (Π b = 0, b⁺ b = 1).
+  // Y Ad(kr) = y b⁺ Ad0 + Z̃ N Ad0 + Σ_l kr_l y r_l  (N b = 0, b⁺ b = 1).
   const MatrixXd yb = y * sp.b_plus;
-  Expr YAd = Expr(MatrixXd(yb * Ad0)) + Ze * MatrixXd(sp.Pi * Ad0);
+  Expr YAd = Expr(MatrixXd(yb * Ad0)) + Ze * MatrixXd(sp.N * Ad0);
   for (Index l = 0; l < V.cols(); ++l) {
     const MatrixXd rl = detail::velocity_row(model, L0, V.col(l)) * pad;  // 1 × dim_d
     YAd += kre(l, 0).times_scalar_expr(MatrixXd(y * rl));
   }
   const Expr slack = lmi::He(YAd);
   detail::add_margin_constraints(p, Ld, v, &slack, o);
-  add_box(p, Expr(yb) + Ze * sp.Pi, y_box);
+  add_box(p, Expr(yb) + Ze * sp.N, y_box);
+  StepB out;
   if (msd.ms != nullptr) {
     const Eigen::VectorXcd zc = distances(msd, kr_current);
     const double rho_target = 1.0 / msd.ms->target;
-    for (Index i = 0; i < zc.size(); ++i) {
-      const double r = std::abs(zc(i));
-      if (!(r <= msd.ms->activation) || !(r > 0)) continue;
+    const VectorXd dist = zc.cwiseAbs();
+    const Index nw = dist.size();
+    std::vector<char> active(static_cast<std::size_t>(nw), 0);
+    for (Index i = 0; i < nw; ++i) {
+      const bool minimum = (i == 0 || dist(i) <= dist(i - 1)) && (i + 1 == nw || dist(i) <= dist(i + 1));
+      if (!minimum || !(dist(i) <= msd.ms->activation)) continue;
+      for (Index j = std::max<Index>(0, i - msd.ms->neighbours);
+           j <= std::min<Index>(nw - 1, i + msd.ms->neighbours);
+           ++j) {
+        active[static_cast<std::size_t>(j)] = 1;
+      }
+    }
+    for (Index i = 0; i < nw; ++i) {
+      const double r = dist(i);
+      if (active[static_cast<std::size_t>(i)] == 0 || !(r > 0)) continue;
+      ++out.ms_rows;
       // Re(z̄_c z(kr))/|z_c| = Re(z̄_c z0)/|z_c| − Re(z̄_c aV)/|z_c| · kr ≥ ρ_i.
       const std::complex<double> w = std::conj(zc(i)) / r;
       const double c0 = (w * msd.z0(i)).real();
       const MatrixXd row = (w * msd.aV.row(i)).real();
-      const double rho = std::min(rho_target, r) - 1e-6;
+      const double rho = std::min(rho_target, r * (1 - 1e-3));
       p.add(fmt::format("Ms_grid({})", i + 1), c0 - row * kre >= rho);
     }
   }
-  StepB out;
   out.analysis = report_skeleton(Ld, o);
   const lmi::Result r = lmi::solve(p, o.solve);
   fill_values(out.analysis, r, v);
@@ -149,7 +169,7 @@ StepB step_b(const ScaledModel& model,
   // Certificate of the Finsler matrix at kr′, rebuilt from Ad(k′) computed afresh.
   const VectorXd k = k0 + V * out.kr;
   const detail::Layout Lk = detail::make_layout(model, k, o.orders, o.alpha);
-  const MatrixXd Y = yb + r.value(Z) * sp.Pi;
+  const MatrixXd Y = yb + r.value(Z) * sp.N;
   const MatrixXd YAdk = Y * detail::finsler_constraint(Lk);
   const MatrixXd he = YAdk + YAdk.transpose();
   out.analysis.certificate = detail::certify(Ld,
@@ -361,6 +381,8 @@ SynthesisReport synthesise(const ScaledModel& model,
     const StepB sb = step_b(model, k0, V, kr, y, x, o.y_box, msd);
     ++rep.sdps;
     if (sb.analysis.margin) h.t_b = -*sb.analysis.margin;
+    h.b_status = lmi::to_string(sb.analysis.status);
+    h.ms_rows = sb.ms_rows;
     VectorXd kr_new = kr;
     if (sb.kr.size() == V.cols()) {
       bool ok = sb.analysis.certified();

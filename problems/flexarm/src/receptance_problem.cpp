@@ -270,7 +270,8 @@ ReceptanceProblem parse_receptance_problem(std::string_view toml_text,
                     "wall_seconds",
                     "alpha_goal",
                     "ms_constraint",
-                    "y_box"});
+                    "y_box",
+                    "solver"});
     auto& s = p.placement;
     if (pc["method"]) {
       const auto m = pc["method"].value<std::string>();
@@ -312,6 +313,12 @@ ReceptanceProblem parse_receptance_problem(std::string_view toml_text,
       const auto b = pc["ms_constraint"].value<bool>();
       if (!b) r.fail("placement.ms_constraint", "expected true or false");
       s.ms_constraint = *b;
+    }
+    if (pc["solver"]) {
+      const auto v = pc["solver"].value<std::string>();
+      if (!v || (*v != "delaylmi" && *v != "csdp" && *v != "sdpa"))
+        r.fail("placement.solver", "expected \"delaylmi\", \"csdp\" or \"sdpa\"");
+      s.solver = *v;
     }
     if (pc["y_box"]) {
       s.y_box = r.number(pc["y_box"], "placement.y_box");

@@ -28,14 +28,15 @@
 namespace delaylmi::analysis::placement {
 
 /// Ms constraint for step B: z(ω_i; k) = 1 − a_i k with a_i = rows.row(i) (the loop-gain rows
-/// a(jω_i) of the receptance method, 1 + L = 1 − a k). At grid points where the current
-/// |z_c| ≤ activation, step B requires Re(z̄_c z)/|z_c| ≥ min(1/target, |z_c|) (so the current
+/// a(jω_i) of the receptance method, 1 + L = 1 − a k). At the grid's local minima of the current
+/// |z_c| that are ≤ activation (and `neighbours` points either side), step B requires Re(z̄_c z)/|z_c| ≥ min(1/target, |z_c|) (so the current
 /// kr stays feasible: the distance to −1 never decreases below 1/target), and extrapolation
 /// and raise steps are accepted only if min_i |z_i| ≥ min(1/target, min_i |z_c,i|).
 struct MsConstraint {
   double target = 2;        // Ms bound (> 1)
   Eigen::MatrixXcd rows;    // nω × 2N
   double activation = 1.5;  // linearise only where |z_c| ≤ activation (must be ≥ 1/target)
+  int neighbours = 3;       // grid points either side of each local minimum
 };
 
 struct SynthesisOptions {
@@ -69,6 +70,8 @@ struct SynthesisIteration {
   std::optional<double> t_a;     // margin t of step A (< 0 when y is usable)
   std::optional<double> t_b;     // margin t of step B
   bool b_certified = false;      // kr′ certified (Finsler or direct form)
+  std::string b_status;          // lmi status of the step-B SDP
+  int ms_rows = 0;               // linearised Ms rows in step B
   std::optional<double> beta;    // the extrapolation taken, if any
   int raises = 0;                // α raises in step D
   Eigen::VectorXd kr;            // after the iteration

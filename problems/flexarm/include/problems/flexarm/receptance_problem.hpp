@@ -34,6 +34,7 @@ struct PlacementSettings {
   std::optional<double> alpha_goal;
   bool ms_constraint = false;  // impose design.Ms in the synthesis steps
   double y_box = 1e3;
+  std::string solver = "delaylmi";  // SDP backend: delaylmi, csdp or sdpa
 };
 
 /// A parsed problem file.
