@@ -50,31 +50,6 @@ std::string show_gain(const Eigen::VectorXd& k, int decimals) {
   return out + "]";
 }
 
-// Parses "−2.461±36.167j, −5±38.177j (unstable)" into roots (both members of each pair).
-std::vector<cd> parse_roots(const std::string& text) {
-  std::vector<cd> out;
-  std::string clean;
-  int depth = 0;
-  for (const char c : text) {
-    depth += c == '(' ? 1 : (c == ')' ? -1 : 0);
-    if (depth == 0 && c != ')') clean += c;
-  }
-  std::stringstream ss(clean);
-  std::string tok;
-  while (std::getline(ss, tok, ',')) {
-    const auto pm = tok.find("±");
-    if (pm == std::string::npos) {
-      out.emplace_back(std::stod(tok), 0);
-    } else {
-      const double re = std::stod(tok.substr(0, pm));
-      const double im = std::stod(tok.substr(pm + std::string("±").size()));
-      out.emplace_back(re, im);
-      out.emplace_back(re, -im);
-    }
-  }
-  return out;
-}
-
 // Max distance from each published root to the nearest computed root, relative to the
 // tolerance 0.2 % |p| + 0.002; and the computed roots the publication does not list.
 struct RootMatch {
@@ -130,6 +105,31 @@ struct Context {
 
 }  // namespace
 
+// Parses "−2.461±36.167j, −5±38.177j (unstable)" into roots (both members of each pair).
+std::vector<std::complex<double>> parse_published_roots(const std::string& text) {
+  std::vector<cd> out;
+  std::string clean;
+  int depth = 0;
+  for (const char c : text) {
+    depth += c == '(' ? 1 : (c == ')' ? -1 : 0);
+    if (depth == 0 && c != ')') clean += c;
+  }
+  std::stringstream ss(clean);
+  std::string tok;
+  while (std::getline(ss, tok, ',')) {
+    const auto pm = tok.find("±");
+    if (pm == std::string::npos) {
+      out.emplace_back(std::stod(tok), 0);
+    } else {
+      const double re = std::stod(tok.substr(0, pm));
+      const double im = std::stod(tok.substr(pm + std::string("±").size()));
+      out.emplace_back(re, im);
+      out.emplace_back(re, -im);
+    }
+  }
+  return out;
+}
+
 std::vector<ReproRow> receptance_rows(const ReproOptions& options) {
   std::vector<ReproRow> rows;
   const auto timed = [&](const std::function<ReproRow()>& f) {
@@ -157,7 +157,7 @@ std::vector<ReproRow> receptance_rows(const ReproOptions& options) {
     ReproRow r;
     r.quantity = quantity;
     r.published = published;
-    const RootMatch m = match(parse_roots(published), s);
+    const RootMatch m = match(parse_published_roots(published), s);
     r.computed = show_roots(s) + "; " + verdict;
     r.status = (m.worst <= 1 && s.count_verified()) ? "ok" : "differs";
     r.note = fmt::format(
@@ -184,7 +184,7 @@ std::vector<ReproRow> receptance_rows(const ReproOptions& options) {
       if (q.imag() > 0) r.computed += (r.computed.empty() ? "" : ", ") + show(q);
     }
     double worst = 0;
-    for (const cd q : parse_roots(r.published)) {
+    for (const cd q : parse_published_roots(r.published)) {
       double best = 1e300;
       for (const cd x : p) best = std::min(best, std::abs(x - q));
       worst = std::max(worst, best / (2e-3 * std::abs(q) + 2e-3));

@@ -5,6 +5,7 @@
 /// in `published` come from problems/ data with their printed digits, `computed` is always
 /// computed in this run.
 
+#include <complex>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,13 @@ std::vector<ReproRow> receptance_rows(const ReproOptions& options);
 
 /// Table-tennis arm and DC-motor joint, state-space design (issue 7).
 std::vector<ReproRow> statespace_rows(const ReproOptions& options);
+/// Two-link flexible arm, LMI pole placement with certified unassigned roots (issue 6).
+std::vector<ReproRow> placement_rows(const ReproOptions& options);
+
+/// Parses published roots such as "−2.461±36.167j, −5±38.177j (unstable)" (both members of
+/// each pair; parenthesised remarks skipped).
+std::vector<std::complex<double>> parse_published_roots(const std::string& text);
+
 /// Bilateral teleoperation under delay and saturation, LK max delay and δmax (issue 4).
 std::vector<ReproRow> teleop_rows(const ReproOptions& options);
 

@@ -22,6 +22,7 @@ std::vector<std::pair<std::string, RowProducer>> producers() {
       {"teleop", teleop_rows},
       {"sdplib", sdplib_rows},
       {"receptance", receptance_rows},
+      {"placement", placement_rows},
       {"statespace", statespace_rows},
   };
 }
