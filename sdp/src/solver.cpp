@@ -125,6 +125,10 @@ class Ipm {
   BlockMatrix best_X_, best_Z_;
   Eigen::VectorXd best_y_;
   Residuals best_r_;
+  // Per-block workspaces of max_step (allocated once, in run()).
+  mutable std::vector<Eigen::MatrixXd> step_work_, step_sym_;
+  mutable std::vector<Eigen::LLT<Eigen::MatrixXd>> step_llt_;
+  mutable std::vector<Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>> step_eig_;
 };
 
 void Ipm::initial_point() {
@@ -376,24 +380,47 @@ double lanczos_min_eigenvalue(const Eigen::LLT<Eigen::MatrixXd>& llt, const Eige
 }
 
 double Ipm::max_step(const BlockMatrix& dV, bool primal) const {
+  // Callers use min(1, γ·step) with γ = max_step_fraction < 1 (and min(1, step)), so only a
+  // bound below cap = 1/γ matters: the result is exact when below cap, else some value ≥ cap.
+  // A block for which V + (1 + δ)·s·dV is positive definite, s = min(bound so far, cap), has
+  // a bound above (1 + δ)·s and cannot lower the minimum: its eigenvalues are skipped (one
+  // Cholesky factorisation instead of an eigenvalue decomposition). The margin δ keeps every
+  // block whose bound is close to the minimum on the eigenvalue path, so the minimum is the
+  // same value as without the skipping (a Cholesky test and an eigenvalue of L⁻¹dV L⁻ᵀ can
+  // disagree by rounding on which of two nearly equal bounds is smaller). Diagonal blocks
+  // first: they are cheap and give the first bound.
+  constexpr double kSkipMargin = 1e-3;  // δ
+  const double cap = (1 + 1e-12) / s_.max_step_fraction;
   double step = kInf;
   const BlockMatrix& V = primal ? X_ : Z_;
   for (std::size_t k = 0; k < p_.blocks.size(); ++k) {
+    if (!is_diag(k)) continue;
+    const double lmin = (dV.blocks[k].array() / V.blocks[k].array()).minCoeff();
+    if (!std::isfinite(lmin)) return std::numeric_limits<double>::quiet_NaN();
+    if (lmin < 0) step = std::min(step, -1.0 / lmin);
+  }
+  for (std::size_t k = 0; k < p_.blocks.size(); ++k) {
+    if (is_diag(k)) continue;
+    const Eigen::MatrixXd& D = dV.blocks[k];
+    if (!D.allFinite()) return std::numeric_limits<double>::quiet_NaN();
     double lmin = 0;
-    if (is_diag(k)) {
-      lmin = (dV.blocks[k].array() / V.blocks[k].array()).minCoeff();
+    const auto& llt = primal ? chol_X_[k] : chol_Z_[k];
+    // S = L⁻¹ dV L⁻ᵀ (symmetric), λmin(S) < 0 bounds the step.
+    if (D.rows() > kLanczosMinSize) {
+      lmin = lanczos_min_eigenvalue(llt, D);
     } else {
-      const auto& llt = primal ? chol_X_[k] : chol_Z_[k];
-      // S = L⁻¹ dV L⁻ᵀ (symmetric), λmin(S) < 0 bounds the step.
-      if (dV.blocks[k].rows() > kLanczosMinSize) {
-        lmin = lanczos_min_eigenvalue(llt, dV.blocks[k]);
-      } else {
-        Eigen::MatrixXd S = llt.matrixL().solve(dV.blocks[k]);
-        S.transposeInPlace();
-        llt.matrixL().solveInPlace(S);
-        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(sym(S), Eigen::EigenvaluesOnly);
-        lmin = es.eigenvalues()(0);
-      }
+      const double s = std::min(step, cap);
+      Eigen::MatrixXd& T = step_work_[k];
+      T = V.blocks[k] + ((1 + kSkipMargin) * s) * D;
+      step_llt_[k].compute(T);
+      if (step_llt_[k].info() == Eigen::Success) continue;
+      Eigen::MatrixXd& S = step_work_[k];
+      S = llt.matrixL().solve(D);
+      S.transposeInPlace();
+      llt.matrixL().solveInPlace(S);
+      step_sym_[k] = 0.5 * (S + S.transpose());
+      step_eig_[k].compute(step_sym_[k], Eigen::EigenvaluesOnly);
+      lmin = step_eig_[k].eigenvalues()(0);
     }
     if (!std::isfinite(lmin)) return std::numeric_limits<double>::quiet_NaN();
     if (lmin < 0) step = std::min(step, -1.0 / lmin);
@@ -606,6 +633,10 @@ Result Ipm::run() {
   }
   chol_X_.resize(p_.blocks.size());
   chol_Z_.resize(p_.blocks.size());
+  step_work_.resize(p_.blocks.size());
+  step_sym_.resize(p_.blocks.size());
+  step_llt_.resize(p_.blocks.size());
+  step_eig_.resize(p_.blocks.size());
   W_ = zeros(p_.blocks);
   initial_point();
 
