@@ -7,12 +7,16 @@
 #include <filesystem>
 #include <tuple>
 #include <iostream>
+#include <limits>
+#include <stdexcept>
+#include <string>
 
 #include <gtest/gtest.h>
 
 #include "analysis/placement/bessel_legendre_analysis.hpp"
 #include "analysis/placement/synthesis.hpp"
 #include "analysis/receptance/assignment.hpp"
+#include "analysis/receptance/loop_gain.hpp"
 #include "analysis/receptance/spectrum.hpp"
 #include "problems/flexarm/flexarm.hpp"
 #include "sdp/sdpa_io.hpp"
@@ -267,6 +271,64 @@ TEST(PlacementSynthesisTest, TestCase1AtTheRecommendedOrder) {
                                                             problems::flexarm::delays(data), r.k);
   ASSERT_TRUE(spec.count_verified()) << spec.note;
   EXPECT_LT(spec.abscissa(), -r.alpha);
+}
+
+TEST(PlacementSynthesisTest, BadInputIsRejectedWithTheReason) {
+  const auto a = assignment(2);
+  const auto expect_error = [&](const Eigen::VectorXd& k0, const Eigen::MatrixXd& V,
+                                const pl::SynthesisOptions& o, const std::string& needle) {
+    try {
+      (void)pl::synthesise(arm(), k0, V, o);
+      ADD_FAILURE() << "no error for " << needle;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  const pl::SynthesisOptions ok;
+  expect_error(a.k0, Eigen::MatrixXd::Zero(3, 2), ok, "V is 3");
+  Eigen::MatrixXd Vnan = a.V;
+  Vnan(0, 0) = std::nan("");
+  expect_error(a.k0, Vnan, ok, "NaN");
+  Eigen::VectorXd k0nan = a.k0;
+  k0nan(1) = std::numeric_limits<double>::infinity();
+  expect_error(k0nan, a.V, ok, "k(1)");
+  pl::SynthesisOptions bad = ok;
+  bad.tol_alpha = 0;
+  expect_error(a.k0, a.V, bad, "tol_alpha");
+  bad = ok;
+  bad.ms = pl::MsConstraint{.target = 0.5, .rows = Eigen::MatrixXcd::Zero(3, 4)};
+  expect_error(a.k0, a.V, bad, "Ms target");
+  bad.ms->target = 2;
+  bad.ms->rows = Eigen::MatrixXcd::Zero(3, 3);
+  expect_error(a.k0, a.V, bad, "Ms rows");
+}
+
+TEST(PlacementSynthesisTest, MsConstraintNeverLetsTheDistanceFallBelowTheTarget) {
+  // With the Ms rows on, every accepted iterate keeps min|1 + L| on the grid ≥ min(1/Ms,
+  // previous) (the acceptance rule of synthesis.hpp), and the certificate still holds. TC1's
+  // k0 has Ms 4.70 > 1.75, so the rule is "never worse than the current distance"; α still
+  // rises (measured: 1.96 → 4.74 in 11 iterations).
+  const auto data = problems::flexarm::builtin_data();
+  const analysis::receptance::Receptance rec(problems::flexarm::model(data));
+  const auto delays = problems::flexarm::delays(data);
+  const auto a = assignment(1);
+  const analysis::receptance::LoopGainGrid grid(rec, delays, analysis::receptance::FrequencyGrid{});
+  pl::SynthesisOptions o;
+  o.orders = pl::LegendreOrders{2, 1};
+  o.sharpen_orders.reset();
+  o.max_iterations = 4;
+  o.ms = pl::MsConstraint{.target = 1.75, .rows = grid.rows()};
+  const pl::SynthesisReport r = pl::synthesise(arm(), a.k0, a.V, o);
+  ASSERT_TRUE(r.certified);
+  ASSERT_FALSE(r.history.empty());
+  double previous = grid.one_plus_L(a.k0).cwiseAbs().minCoeff();
+  for (const auto& h : r.history) {
+    ASSERT_TRUE(h.min_distance.has_value());
+    EXPECT_GE(*h.min_distance, std::min(1 / 1.75, previous) - 2e-6) << "iteration " << h.iteration;
+    EXPECT_NEAR(*h.min_distance, grid.one_plus_L(a.gain(h.kr)).cwiseAbs().minCoeff(), 1e-12);
+    previous = *h.min_distance;
+  }
+  EXPECT_GT(r.alpha, *r.start_alpha);
 }
 
 }  // namespace
