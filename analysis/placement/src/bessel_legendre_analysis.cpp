@@ -262,14 +262,25 @@ void add_margin_constraints(lmi::Problem& p,
   p.minimize(v.t);
 }
 
-MarginValues margin_values(const lmi::Result& r, const MarginVariables& v) {
-  MarginValues out;
-  if (!r.y) return out;
-  out.t = r.value(v.t)(0, 0);
-  out.P = r.value(v.P);
-  for (const auto& x : v.S) out.S.push_back(r.value(x));
-  for (const auto& x : v.R) out.R.push_back(r.value(x));
-  return out;
+AnalysisReport margin_report(const lmi::Result& r,
+                             const Layout& L,
+                             const MarginVariables& v,
+                             const AnalysisOptions& o) {
+  AnalysisReport rep;
+  rep.alpha = o.alpha;
+  rep.orders = o.orders;
+  rep.segments = L.m;
+  rep.xi_dim = L.dim;
+  rep.ppos_dim = L.pdim;
+  rep.status = r.status;
+  rep.message = r.message;
+  rep.size = r.size;
+  if (!r.y) return rep;
+  rep.margin = -r.value(v.t)(0, 0);
+  rep.P = r.value(v.P);
+  for (const auto& x : v.S) rep.S.push_back(r.value(x));
+  for (const auto& x : v.R) rep.R.push_back(r.value(x));
+  return rep;
 }
 
 }  // namespace detail
@@ -344,25 +355,9 @@ AnalysisReport analyse(const ScaledModel& model,
                        const AnalysisOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   const Built b = build(model, k, options);
-  AnalysisReport rep;
-  rep.alpha = options.alpha;
-  rep.orders = options.orders;
-  rep.segments = b.L.m;
-  rep.xi_dim = b.L.dim;
-  rep.ppos_dim = b.L.pdim;
-  const lmi::Result r = lmi::solve(b.p, options.solve);
-  rep.status = r.status;
-  rep.message = r.message;
-  rep.size = r.size;
-  if (r.y) {
-    detail::MarginValues x = detail::margin_values(r, b.v);
-    rep.margin = -x.t;
-    rep.P = std::move(x.P);
-    rep.S = std::move(x.S);
-    rep.R = std::move(x.R);
-    if (rep.P.allFinite()) {
-      rep.certificate = certify(b.L, rep.P, rep.S, rep.R, options.certificate_rel_tol);
-    }
+  AnalysisReport rep = detail::margin_report(lmi::solve(b.p, options.solve), b.L, b.v, options);
+  if (rep.margin && rep.P.allFinite()) {
+    rep.certificate = certify(b.L, rep.P, rep.S, rep.R, options.certificate_rel_tol);
   }
   rep.seconds = seconds_since(t0);
   return rep;

@@ -124,13 +124,12 @@ void add_margin_constraints(lmi::Problem& p,
                             const Expr* slack,
                             const AnalysisOptions& o);
 
-struct MarginValues {
-  double t = 0;
-  MatrixXd P;
-  std::vector<MatrixXd> S, R;
-};
-/// The values at the returned point (empty P if the result has no point).
-MarginValues margin_values(const lmi::Result& r, const MarginVariables& v);
+/// The report of a solved margin SDP on layout L: status, message, size, μ = −t, P, S_j, R_j
+/// (no certificate: the caller rebuilds it for its form).
+AnalysisReport margin_report(const lmi::Result& r,
+                             const Layout& L,
+                             const MarginVariables& v,
+                             const AnalysisOptions& o);
 
 void validate(const ScaledModel& model, const VectorXd& k, const AnalysisOptions& o);
 

@@ -40,28 +40,6 @@ void add_box(lmi::Problem& p, const Expr& Y, double box) {
   }
 }
 
-AnalysisReport report_skeleton(const detail::Layout& L, const AnalysisOptions& o) {
-  AnalysisReport rep;
-  rep.alpha = o.alpha;
-  rep.orders = o.orders;
-  rep.segments = L.m;
-  rep.xi_dim = L.dim;
-  rep.ppos_dim = L.pdim;
-  return rep;
-}
-
-void fill_values(AnalysisReport& rep, const lmi::Result& r, const detail::MarginVariables& v) {
-  rep.status = r.status;
-  rep.message = r.message;
-  rep.size = r.size;
-  if (!r.y) return;
-  detail::MarginValues x = detail::margin_values(r, v);
-  rep.margin = -x.t;
-  rep.P = std::move(x.P);
-  rep.S = std::move(x.S);
-  rep.R = std::move(x.R);
-}
-
 // b⁺ = bᵀ/(bᵀb) and Π = I − b bᵀ/(bᵀb) = Nᵀ N, N ((n−1) × n) an orthonormal basis of b⊥.
 // Step B parametrises ZΠ as Z̃ N with Z̃ = Z Nᵀ (dim_d × (n−1)): the same set of Y, without the
 // dim_d directions of Z along b that never enter the LMI (they make the SDP's constraints
@@ -157,9 +135,8 @@ StepB step_b(const ScaledModel& model,
       p.add(fmt::format("Ms_grid({})", i + 1), c0 - row * kre >= rho);
     }
   }
-  out.analysis = report_skeleton(Ld, o);
   const lmi::Result r = lmi::solve(p, o.solve);
-  fill_values(out.analysis, r, v);
+  out.analysis = detail::margin_report(r, Ld, v, o);
   if (!r.y || !out.analysis.P.allFinite()) return out;
   out.kr = r.value(kr);
   if (!out.kr.allFinite()) {
@@ -251,9 +228,8 @@ FinslerReport finsler_analyse(const ScaledModel& model,
   detail::add_margin_constraints(p, Ld, v, &slack, o);
   add_box(p, Ye, y_box);
   FinslerReport out;
-  out.analysis = report_skeleton(Ld, o);
   const lmi::Result r = lmi::solve(p, o.solve);
-  fill_values(out.analysis, r, v);
+  out.analysis = detail::margin_report(r, Ld, v, o);
   if (r.y && out.analysis.P.allFinite()) {
     out.Y = r.value(Y);
     const MatrixXd YAd = out.Y * Ad;
