@@ -55,6 +55,37 @@ struct Residuals {
 /// Symmetric part (M + Mᵀ)/2.
 Eigen::MatrixXd sym(const Eigen::MatrixXd& M) { return 0.5 * (M + M.transpose()); }
 
+/// out := sym(X (T W)) through the workspaces TW and XTW: the same products and sums as
+/// sym(X * (T * W)), without allocating once the workspaces have their size.
+void sym_product(const Eigen::MatrixXd& X, const Eigen::MatrixXd& T, const Eigen::MatrixXd& W,
+                 Eigen::MatrixXd& TW, Eigen::MatrixXd& XTW, Eigen::MatrixXd& out) {
+  TW.noalias() = T * W;
+  XTW.noalias() = X * TW;
+  out = 0.5 * (XTW + XTW.transpose());
+}
+
+/// out := A*(y), the same operations in the same order as apply_At, into an existing block
+/// matrix of the problem's structure.
+void apply_At_into(const Problem& p, const Eigen::VectorXd& y, BlockMatrix& out) {
+  for (auto& b : out.blocks) b.setZero();
+  for (Index i = 0; i < p.num_constraints(); ++i) {
+    if (y[i] == 0.0) continue;
+    for (const auto& part : p.A[static_cast<std::size_t>(i)].parts) {
+      auto& B = out.blocks[static_cast<std::size_t>(part.block)];
+      const bool diagonal = p.blocks[static_cast<std::size_t>(part.block)].kind == BlockKind::kDiagonal;
+      for (std::size_t t = 0; t < part.value.size(); ++t) {
+        const double v = y[i] * part.value[t];
+        if (diagonal) {
+          B(part.row[t], 0) += v;
+        } else {
+          B(part.row[t], part.col[t]) += v;
+          if (part.row[t] != part.col[t]) B(part.col[t], part.row[t]) += v;
+        }
+      }
+    }
+  }
+}
+
 class Ipm {
  public:
   Ipm(const Problem& p, const Settings& s) : p_(p), s_(s), assembler_(p) {}
@@ -129,6 +160,10 @@ class Ipm {
   mutable std::vector<Eigen::MatrixXd> step_work_, step_sym_;
   mutable std::vector<Eigen::LLT<Eigen::MatrixXd>> step_llt_;
   mutable std::vector<Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>> step_eig_;
+  mutable std::size_t last_binding_[2] = {0, 0};  // block that bound the last primal/dual step
+  // Workspaces of the operators (A*(·), sym(X T W), trial steps), sized in run().
+  mutable BlockMatrix ws_At_, ws_second_, ws_trial_;
+  mutable std::vector<Eigen::MatrixXd> ws_TW_, ws_XTW_, ws_sym_;
 };
 
 void Ipm::initial_point() {
@@ -161,7 +196,8 @@ Residuals Ipm::residuals(const BlockMatrix& X, const Eigen::VectorXd& y,
                          const BlockMatrix& Z) const {
   Residuals r;
   r.Rp = p_.b - apply_A(p_, X);
-  const BlockMatrix Aty = apply_At(p_, y);
+  BlockMatrix& Aty = ws_At_;
+  apply_At_into(p_, y, Aty);
   r.Rd = C_;
   double xz = 0;
   for (std::size_t k = 0; k < p_.blocks.size(); ++k) {
@@ -263,15 +299,15 @@ bool Ipm::factor_cones() {
 void Ipm::direction(double target, const Direction* pred, Direction& d) {
   // Right-hand side of M dy = b − target·A(W) + A(X Rd W) + A(dXp dZp W).
   Eigen::VectorXd rhs = p_.b - target * AW_ + AXRdW_;
-  BlockMatrix second;  // sym(dXp dZp W), corrector only
+  BlockMatrix& second = ws_second_;  // sym(dXp dZp W), corrector only
   if (pred != nullptr) {
-    second = zeros(p_.blocks);
     for (std::size_t k = 0; k < p_.blocks.size(); ++k) {
       if (is_diag(k)) {
         second.blocks[k] = pred->dX.blocks[k].cwiseProduct(pred->dZ.blocks[k])
                                .cwiseProduct(W_.blocks[k]);
       } else {
-        second.blocks[k] = sym(pred->dX.blocks[k] * (pred->dZ.blocks[k] * W_.blocks[k]));
+        sym_product(pred->dX.blocks[k], pred->dZ.blocks[k], W_.blocks[k], ws_TW_[k], ws_XTW_[k],
+                    second.blocks[k]);
       }
     }
     rhs += apply_A(p_, second);
@@ -279,9 +315,10 @@ void Ipm::direction(double target, const Direction* pred, Direction& d) {
   d.dy = rhs;
   schur_solver_->solve(d.dy);
   refine(rhs, d.dy);
-  const BlockMatrix Atdy = apply_At(p_, d.dy);
+  BlockMatrix& Atdy = ws_At_;
+  apply_At_into(p_, d.dy, Atdy);
   d.dZ = r_.Rd;
-  d.dX = zeros(p_.blocks);
+  if (d.dX.blocks.size() != p_.blocks.size()) d.dX = zeros(p_.blocks);
   for (std::size_t k = 0; k < p_.blocks.size(); ++k) {
     d.dZ.blocks[k] -= Atdy.blocks[k];
     const auto& X = X_.blocks[k];
@@ -289,19 +326,22 @@ void Ipm::direction(double target, const Direction* pred, Direction& d) {
     if (is_diag(k)) {
       d.dX.blocks[k] = target * W - X - X.cwiseProduct(d.dZ.blocks[k]).cwiseProduct(W);
     } else {
-      d.dX.blocks[k] = target * W - X - sym(X * (d.dZ.blocks[k] * W));
+      sym_product(X, d.dZ.blocks[k], W, ws_TW_[k], ws_XTW_[k], ws_sym_[k]);
+      d.dX.blocks[k] = target * W - X - ws_sym_[k];
     }
     if (pred != nullptr) d.dX.blocks[k] -= second.blocks[k];
   }
 }
 
 Eigen::VectorXd Ipm::schur_operator(const Eigen::VectorXd& v) const {
-  BlockMatrix T = apply_At(p_, v);
+  BlockMatrix& T = ws_At_;
+  apply_At_into(p_, v, T);
   for (std::size_t k = 0; k < p_.blocks.size(); ++k) {
     if (is_diag(k)) {
       T.blocks[k] = X_.blocks[k].cwiseProduct(T.blocks[k]).cwiseProduct(W_.blocks[k]);
     } else {
-      T.blocks[k] = sym(X_.blocks[k] * (T.blocks[k] * W_.blocks[k]));
+      sym_product(X_.blocks[k], T.blocks[k], W_.blocks[k], ws_TW_[k], ws_XTW_[k], ws_sym_[k]);
+      T.blocks[k].swap(ws_sym_[k]);
     }
   }
   return apply_A(p_, T);
@@ -399,7 +439,14 @@ double Ipm::max_step(const BlockMatrix& dV, bool primal) const {
     if (!std::isfinite(lmin)) return std::numeric_limits<double>::quiet_NaN();
     if (lmin < 0) step = std::min(step, -1.0 / lmin);
   }
-  for (std::size_t k = 0; k < p_.blocks.size(); ++k) {
+  // The block that bound the last step of this kind goes first: it usually binds again, and
+  // the bound it gives lets the Cholesky test skip the others.
+  std::size_t& binding = last_binding_[primal ? 0 : 1];
+  const std::size_t nb = p_.blocks.size();
+  const std::size_t first = binding < nb ? binding : 0;
+  std::size_t new_binding = nb;
+  for (std::size_t j = 0; j < nb; ++j) {
+    const std::size_t k = j == 0 ? first : (j <= first ? j - 1 : j);
     if (is_diag(k)) continue;
     const Eigen::MatrixXd& D = dV.blocks[k];
     if (!D.allFinite()) return std::numeric_limits<double>::quiet_NaN();
@@ -423,26 +470,31 @@ double Ipm::max_step(const BlockMatrix& dV, bool primal) const {
       lmin = step_eig_[k].eigenvalues()(0);
     }
     if (!std::isfinite(lmin)) return std::numeric_limits<double>::quiet_NaN();
-    if (lmin < 0) step = std::min(step, -1.0 / lmin);
+    if (lmin < 0 && -1.0 / lmin < step) {
+      step = -1.0 / lmin;
+      new_binding = k;
+    }
   }
+  binding = new_binding;
   return step;
 }
 
 bool Ipm::take_step(BlockMatrix& V, const BlockMatrix& dV, double& alpha) const {
   for (int attempt = 0; attempt < 30; ++attempt, alpha *= 0.9) {
     bool ok = true;
-    BlockMatrix trial = V;
+    BlockMatrix& trial = ws_trial_;
     for (std::size_t k = 0; k < p_.blocks.size() && ok; ++k) {
+      trial.blocks[k] = V.blocks[k];
       trial.blocks[k] += alpha * dV.blocks[k];
       if (is_diag(k)) {
         ok = trial.blocks[k].minCoeff() > 0;
       } else {
-        Eigen::LLT<Eigen::MatrixXd> llt(trial.blocks[k]);
-        ok = llt.info() == Eigen::Success;
+        step_llt_[k].compute(trial.blocks[k]);
+        ok = step_llt_[k].info() == Eigen::Success;
       }
     }
     if (ok) {
-      V = std::move(trial);
+      V.blocks.swap(trial.blocks);
       return true;
     }
   }
@@ -637,6 +689,12 @@ Result Ipm::run() {
   step_sym_.resize(p_.blocks.size());
   step_llt_.resize(p_.blocks.size());
   step_eig_.resize(p_.blocks.size());
+  ws_At_ = zeros(p_.blocks);
+  ws_second_ = zeros(p_.blocks);
+  ws_trial_ = zeros(p_.blocks);
+  ws_TW_.resize(p_.blocks.size());
+  ws_XTW_.resize(p_.blocks.size());
+  ws_sym_.resize(p_.blocks.size());
   W_ = zeros(p_.blocks);
   initial_point();
 
@@ -692,12 +750,13 @@ Result Ipm::run() {
                     "Schur complement factorisation failed: " + fr.message);
     }
     // Per-iteration constants of the right-hand side.
-    BlockMatrix XRdW = zeros(p_.blocks);
+    BlockMatrix& XRdW = ws_At_;
     for (std::size_t b = 0; b < p_.blocks.size(); ++b) {
       if (is_diag(b)) {
         XRdW.blocks[b] = X_.blocks[b].cwiseProduct(r_.Rd.blocks[b]).cwiseProduct(W_.blocks[b]);
       } else {
-        XRdW.blocks[b] = sym(X_.blocks[b] * (r_.Rd.blocks[b] * W_.blocks[b]));
+        sym_product(X_.blocks[b], r_.Rd.blocks[b], W_.blocks[b], ws_TW_[b], ws_XTW_[b],
+                    XRdW.blocks[b]);
       }
     }
     AXRdW_ = apply_A(p_, XRdW);
