@@ -43,6 +43,14 @@ SchurAssembler::SchurAssembler(const Problem& problem) : m_(problem.num_constrai
         part.fr_local.push_back(local(part.fr[t]));
         part.fc_local.push_back(local(part.fc[t]));
       }
+      const Index n = problem.blocks[static_cast<std::size_t>(e.block)].size;
+      for (std::size_t t = 0; t < e.value.size(); ++t) {
+        const Index r = e.row[t];
+        const Index c = e.col[t];
+        part.uo1.push_back(r + c * n);
+        part.uo2.push_back(c + r * n);
+        part.uw.push_back(r == c ? 0.5 * e.value[t] : e.value[t]);
+      }
       plans_[static_cast<std::size_t>(e.block)].parts.push_back(std::move(part));
     }
   }
@@ -164,12 +172,12 @@ struct Sink {
 
 // <A_b, F> for a general (nonsymmetric) dense F, from A_b's upper-triangle entries.
 double inner_upper(const ConstraintPart& pb, const Eigen::MatrixXd& F) {
+  const double* f = F.data();
+  const Index* o1 = pb.uo1.data();
+  const Index* o2 = pb.uo2.data();
+  const double* w = pb.uw.data();
   double s = 0;
-  for (std::size_t t = 0; t < pb.uv.size(); ++t) {
-    const Index r = pb.ur[t];
-    const Index c = pb.uc[t];
-    s += r == c ? pb.uv[t] * F(r, r) : pb.uv[t] * (F(r, c) + F(c, r));
-  }
+  for (std::size_t t = 0; t < pb.uw.size(); ++t) s += w[t] * (f[o1[t]] + f[o2[t]]);
   return s;
 }
 

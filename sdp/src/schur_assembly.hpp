@@ -22,6 +22,12 @@ struct ConstraintPart {
   std::vector<Index> support;     // K: sorted unique row/col indices
   std::vector<Index> fr_local;    // fr mapped to positions in `support`
   std::vector<Index> fc_local;    // fc mapped to positions in `support`
+  // <A, F> = Σ_t uw[t]·(F[uo1[t]] + F[uo2[t]]) over the upper-triangle entries, with column-major
+  // offsets uo1 = (r, c), uo2 = (c, r) into an n×n F and uw = value, or value/2 on the diagonal
+  // (uo1 = uo2 there; (v/2)·(F + F) rounds exactly like v·F).
+  std::vector<Index> uo1;
+  std::vector<Index> uo2;
+  std::vector<double> uw;
 };
 
 struct BlockPlan {

@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include <fmt/core.h>
 
@@ -88,7 +89,9 @@ void apply_At_into(const Problem& p, const Eigen::VectorXd& y, BlockMatrix& out)
 
 class Ipm {
  public:
-  Ipm(const Problem& p, const Settings& s) : p_(p), s_(s), assembler_(p) {}
+  /// `assembler` must have been built from `p` (the presolve's is reused: it is not cheap).
+  Ipm(const Problem& p, const Settings& s, detail::SchurAssembler assembler)
+      : p_(p), s_(s), assembler_(std::move(assembler)) {}
   Result run();
 
  private:
@@ -867,13 +870,12 @@ struct Presolve {
 };
 constexpr double kDependencyTol = 1e-12;
 
-Presolve find_dependent_constraints(const Problem& p) {
+Presolve find_dependent_constraints(const Problem& p, detail::SchurAssembler& assembler) {
   Presolve out;
   const Index m = p.num_constraints();
   std::vector<double> norms(static_cast<std::size_t>(m));
   for (Index i = 0; i < m; ++i) norms[static_cast<std::size_t>(i)] = frobenius_norm(p.A[static_cast<std::size_t>(i)]);
   // Dense Gram matrix only when M is dense anyway (the sparse path checks zero rows only).
-  detail::SchurAssembler assembler(p);
   std::vector<Index> nonzero;
   for (Index i = 0; i < m; ++i) {
     if (norms[static_cast<std::size_t>(i)] > 0) nonzero.push_back(i);
@@ -993,7 +995,8 @@ namespace {
 /// Presolve (dependent constraints) and the interior-point method, on validated data.
 Result solve_validated(const Problem& problem, const Settings& settings) {
   const auto t0 = Clock::now();
-  Presolve pre = find_dependent_constraints(problem);
+  detail::SchurAssembler assembler(problem);
+  Presolve pre = find_dependent_constraints(problem, assembler);
   const Index m = problem.num_constraints();
   if (pre.farkas) {
     Result r;
@@ -1008,7 +1011,7 @@ Result solve_validated(const Problem& problem, const Settings& settings) {
     return r;
   }
   if (pre.removed == 0) {
-    Ipm ipm(problem, settings);
+    Ipm ipm(problem, settings, std::move(assembler));
     return ipm.run();
   }
   // Solve without the redundant rows; their multipliers are 0 (A*(y) is unchanged).
@@ -1020,7 +1023,7 @@ Result solve_validated(const Problem& problem, const Settings& settings) {
     reduced.A.push_back(problem.A[static_cast<std::size_t>(pre.keep[a])]);
     reduced.b[static_cast<Index>(a)] = problem.b[pre.keep[a]];
   }
-  Ipm ipm(reduced, settings);
+  Ipm ipm(reduced, settings, detail::SchurAssembler(reduced));
   Result r = ipm.run();
   auto expand = [&](const Eigen::VectorXd& yr) {
     Eigen::VectorXd y = Eigen::VectorXd::Zero(m);
