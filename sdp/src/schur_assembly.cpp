@@ -19,6 +19,16 @@ SchurAssembler::SchurAssembler(const Problem& problem) : m_(problem.num_constrai
       part.ur = e.row;
       part.uc = e.col;
       part.uv = e.value;
+      const std::size_t full = 2 * e.value.size();
+      part.fr.reserve(full);
+      part.fc.reserve(full);
+      part.fv.reserve(full);
+      part.support.reserve(full);
+      part.fr_local.reserve(full);
+      part.fc_local.reserve(full);
+      part.uo1.reserve(e.value.size());
+      part.uo2.reserve(e.value.size());
+      part.uw.reserve(e.value.size());
       for (std::size_t t = 0; t < e.value.size(); ++t) {
         part.fr.push_back(e.row[t]);
         part.fc.push_back(e.col[t]);

@@ -87,6 +87,32 @@ void apply_At_into(const Problem& p, const Eigen::VectorXd& y, BlockMatrix& out)
   }
 }
 
+/// max(0, −λmin(V)) over all blocks, the value max(0, −min_eigenvalue(V)) gives. A block with
+/// a Cholesky factor of V − τI, τ = 1e3·n·eps·‖V‖_F, has λmin > τ, far above the error of the
+/// symmetric QR algorithm (a small multiple of n·eps·‖V‖₂): its λmin is positive and its
+/// eigenvalues are not needed.
+double negative_part_of_min_eigenvalue(const BlockMatrix& V, const std::vector<BlockSpec>& spec) {
+  double lmin = kInf;
+  Eigen::LLT<Eigen::MatrixXd> llt;
+  Eigen::MatrixXd shifted;
+  for (std::size_t k = 0; k < V.blocks.size(); ++k) {
+    const Eigen::MatrixXd& B = V.blocks[k];
+    if (spec[k].kind == BlockKind::kDiagonal) {
+      lmin = std::min(lmin, B.minCoeff());
+      continue;
+    }
+    const double tau = 1e3 * static_cast<double>(B.rows()) *
+                       std::numeric_limits<double>::epsilon() * B.norm();
+    shifted = B;
+    shifted.diagonal().array() -= tau;
+    llt.compute(shifted);
+    if (B.allFinite() && llt.info() == Eigen::Success) continue;
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(B, Eigen::EigenvaluesOnly);
+    lmin = std::min(lmin, es.eigenvalues()(0));
+  }
+  return std::max(0.0, -lmin);
+}
+
 class Ipm {
  public:
   /// `assembler` must have been built from `p` (the presolve's is reused: it is not cheap).
@@ -600,9 +626,9 @@ Result Ipm::finish(Status status, const std::string& message) {
   if (finite_iterate) {
     const double denom = 1 + std::abs(r_.pobj) + std::abs(r_.dobj);
     info_.dimacs.err1 = r_.Rp.norm() / (1 + norm_b1);
-    info_.dimacs.err2 = std::max(0.0, -min_eigenvalue(X_, p_.blocks)) / (1 + norm_b1);
+    info_.dimacs.err2 = negative_part_of_min_eigenvalue(X_, p_.blocks) / (1 + norm_b1);
     info_.dimacs.err3 = frobenius_norm(r_.Rd) / (1 + norm_C1);
-    info_.dimacs.err4 = std::max(0.0, -min_eigenvalue(Z_, p_.blocks)) / (1 + norm_C1);
+    info_.dimacs.err4 = negative_part_of_min_eigenvalue(Z_, p_.blocks) / (1 + norm_C1);
     info_.dimacs.err5 = (r_.pobj - r_.dobj) / denom;
     info_.dimacs.err6 = inner(X_, Z_, p_.blocks) / denom;
   }
