@@ -30,7 +30,12 @@ void expect_certified_optimum(const test::random_sdp::Planted& planted, const sd
   // (seen: 1.3e-16 vs 4.6e-12 on another CPU's BLAS kernels), so they agree to 10 % above a
   // floor of 1e-10, two orders below the tolerance 1e-8 that the verdict uses.
   constexpr double kNoiseFloor = 1e-10;
-  EXPECT_NEAR(c.gap_rel, r.info.gap_rel, kNoiseFloor + 0.1 * c.gap_rel);
+  // The gap also carries the cancellation of bᵀy: with large |y_i| (seen: 7e6, seed 21 of
+  // sparse_many_blocks in a Release build) Σ b_i y_i loses ≈ eps·Σ|b_i y_i| whatever the order.
+  const double cancellation = 64 * std::numeric_limits<double>::epsilon() *
+                              planted.problem.b.cwiseProduct(r.solution->y).cwiseAbs().sum() /
+                              (1 + std::abs(r.solution->dual_objective));
+  EXPECT_NEAR(c.gap_rel, r.info.gap_rel, kNoiseFloor + cancellation + 0.1 * c.gap_rel);
   EXPECT_NEAR(c.primal_infeasibility_rel, r.info.primal_infeasibility,
               kNoiseFloor + 0.1 * c.primal_infeasibility_rel);
   EXPECT_NEAR(c.dual_infeasibility_rel, r.info.dual_infeasibility,
