@@ -115,7 +115,8 @@ StepB step_b(const ScaledModel& model,
     const Index nw = dist.size();
     std::vector<char> active(static_cast<std::size_t>(nw), 0);
     for (Index i = 0; i < nw; ++i) {
-      const bool minimum = (i == 0 || dist(i) <= dist(i - 1)) && (i + 1 == nw || dist(i) <= dist(i + 1));
+      const bool minimum =
+          (i == 0 || dist(i) <= dist(i - 1)) && (i + 1 == nw || dist(i) <= dist(i + 1));
       if (!minimum || !(dist(i) <= msd.ms->activation)) continue;
       for (Index j = std::max<Index>(0, i - msd.ms->neighbours);
            j <= std::min<Index>(nw - 1, i + msd.ms->neighbours);
@@ -131,6 +132,7 @@ StepB step_b(const ScaledModel& model,
       const std::complex<double> w = std::conj(zc(i)) / r;
       const double c0 = (w * msd.z0(i)).real();
       const MatrixXd row = (w * msd.aV.row(i)).real();
+      // Strictly inside at the current kr (an interior point for the solver).
       const double rho = std::min(rho_target, r * (1 - 1e-3));
       p.add(fmt::format("Ms_grid({})", i + 1), c0 - row * kre >= rho);
     }

@@ -29,9 +29,11 @@ namespace delaylmi::analysis::placement {
 
 /// Ms constraint for step B: z(ω_i; k) = 1 − a_i k with a_i = rows.row(i) (the loop-gain rows
 /// a(jω_i) of the receptance method, 1 + L = 1 − a k). At the grid's local minima of the current
-/// |z_c| that are ≤ activation (and `neighbours` points either side), step B requires Re(z̄_c z)/|z_c| ≥ min(1/target, |z_c|) (so the current
-/// kr stays feasible: the distance to −1 never decreases below 1/target), and extrapolation
-/// and raise steps are accepted only if min_i |z_i| ≥ min(1/target, min_i |z_c,i|).
+/// |z_c| that are ≤ activation (and `neighbours` points either side), step B requires
+/// Re(z̄_c z)/|z_c| ≥ min(1/target, (1 − 1e-3)|z_c|) — linear in kr, an inner approximation of
+/// |z| ≥ that bound, strictly satisfied by the current kr — and every accepted step (B,
+/// extrapolation, raise) needs min_i |z_i| ≥ min(1/target, min_i |z_c,i|) − 1e-6 on the whole
+/// grid: the distance to −1 never falls below 1/target, nor below the current one.
 struct MsConstraint {
   double target = 2;        // Ms bound (> 1)
   Eigen::MatrixXcd rows;    // nω × 2N
