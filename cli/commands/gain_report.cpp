@@ -3,8 +3,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <iostream>
 
+#include <CLI/CLI.hpp>
 #include <fmt/core.h>
+
+#include "commands/commands.hpp"
 
 namespace delaylmi::cli {
 
@@ -120,6 +125,17 @@ void print_gain(const GainReport& g, double target_ms) {
     fmt::print("  no model: stability from the Nyquist winding only: {}\n",
                g.stable() ? "stable" : "UNSTABLE");
   }
+}
+
+void write_json(const std::string& path, const json& j, const std::string& error_name) {
+  if (path.empty()) return;
+  if (path == "-") {
+    std::cout << j.dump(2) << '\n';
+    return;
+  }
+  std::ofstream f(path);
+  if (!f) throw CLI::Error(error_name, "cannot write " + path, kExitFailure);
+  f << j.dump(2) << '\n';
 }
 
 }  // namespace delaylmi::cli

@@ -273,15 +273,7 @@ int run(const std::string& file, const std::string& json_path, const Overrides& 
            {"k0_analysis", gain_json(g0)},
            {"k_analysis", gain_json(gk)},
            {"checks", checks}};
-  if (!json_path.empty()) {
-    if (json_path == "-") {
-      std::cout << out.dump(2) << '\n';
-    } else {
-      std::ofstream f(json_path);
-      if (!f) throw CLI::Error("PlaceError", "cannot write " + json_path, kExitFailure);
-      f << out.dump(2) << '\n';
-    }
-  }
+  write_json(json_path, out, "PlaceError");
   return ok ? kExitOk : kExitFailure;
 }
 

@@ -248,15 +248,7 @@ int run(const std::string& file,
     if (print) fmt::print("\n{}\n", note);
     out["plots"] = note;
   }
-  if (!json_path.empty()) {
-    if (json_path == "-") {
-      std::cout << out.dump(2) << '\n';
-    } else {
-      std::ofstream f(json_path);
-      if (!f) throw CLI::Error("ReceptanceError", "cannot write " + json_path, kExitFailure);
-      f << out.dump(2) << '\n';
-    }
-  }
+  write_json(json_path, out, "ReceptanceError");
   return exit_code;
 }
 

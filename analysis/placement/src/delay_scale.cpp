@@ -2,6 +2,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
+#include <tuple>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -42,46 +45,30 @@ DelayScaleReport certified_delay_scale(const receptance::SecondOrderSystem& plan
     out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return out;
   }
-  // Upper edge.
-  double lo = 1, hi = 0;
-  for (double c = 2;; c *= 2) {
-    const double cc = std::min(c, search.c_max);
-    if (test(cc)) {
-      lo = cc;
-      if (cc >= search.c_max) break;
-    } else {
-      hi = cc;
-      break;
+  // One edge: from c = 1 multiply by `factor` (2 up, 1/2 down) up to `limit` while certified,
+  // then bisect between the last certified and the first failed scale.
+  const auto edge = [&](double factor, double limit) {
+    double inside = 1;
+    std::optional<double> outside;
+    for (double c = factor;; c *= factor) {
+      const double cc = factor > 1 ? std::min(c, limit) : std::max(c, limit);
+      if (!test(cc)) {
+        outside = cc;
+        break;
+      }
+      inside = cc;
+      if (cc == limit) break;
     }
-  }
-  if (hi > 0) {
-    while (hi - lo > search.tolerance) {
-      const double mid = 0.5 * (lo + hi);
-      (test(mid) ? lo : hi) = mid;
+    if (outside) {
+      while (std::abs(*outside - inside) > search.tolerance) {
+        const double mid = 0.5 * (inside + *outside);
+        (test(mid) ? inside : *outside) = mid;
+      }
     }
-    out.upper_fail = hi;
-  }
-  out.upper = lo;
-  // Lower edge.
-  double up = 1, down = 0;
-  for (double c = 0.5;; c *= 0.5) {
-    const double cc = std::max(c, search.c_min);
-    if (test(cc)) {
-      up = cc;
-      if (cc <= search.c_min) break;
-    } else {
-      down = cc;
-      break;
-    }
-  }
-  if (down > 0) {
-    while (up - down > search.tolerance) {
-      const double mid = 0.5 * (up + down);
-      (test(mid) ? up : down) = mid;
-    }
-    out.lower_fail = down;
-  }
-  out.lower = up;
+    return std::make_pair(inside, outside);
+  };
+  std::tie(out.upper, out.upper_fail) = edge(2.0, search.c_max);
+  std::tie(out.lower, out.lower_fail) = edge(0.5, search.c_min);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }
