@@ -567,7 +567,12 @@ std::string read_plain(const std::filesystem::path& path, const std::string& nam
     throw InvalidInput(fmt::format("{}: cannot open for reading ({})", name, errno_text(errno)));
   }
   std::string text;
-  std::vector<char> chunk(std::size_t{1} << 20);
+  // Reserve the file's size (regular files) and read through a small uninitialised buffer: a
+  // zero-filled 1 MB chunk cost 256 page faults, more than reading and parsing control1.
+  std::error_code size_ec;
+  const auto size = std::filesystem::file_size(path, size_ec);
+  if (!size_ec && size <= kMaxInputBytes) text.reserve(static_cast<std::size_t>(size));
+  std::array<char, std::size_t{1} << 16> chunk;  // filled by fread before use
   while (true) {
     const std::size_t n = std::fread(chunk.data(), 1, chunk.size(), file.get());
     if (text.size() + n > kMaxInputBytes) {
@@ -597,9 +602,9 @@ std::string read_gzip(const std::filesystem::path& path, const std::string& name
   gzbuffer(file.get(), 1U << 17);
   std::string text;
   constexpr unsigned kChunk = 1U << 20;
-  std::vector<char> chunk(kChunk);
+  const std::unique_ptr<char[]> chunk(new char[kChunk]);  // uninitialised: gzread fills it
   while (true) {
-    const int n = gzread(file.get(), chunk.data(), kChunk);
+    const int n = gzread(file.get(), chunk.get(), kChunk);
     if (n < 0) {
       int err = Z_OK;
       const char* msg = gzerror(file.get(), &err);
@@ -612,7 +617,7 @@ std::string read_gzip(const std::filesystem::path& path, const std::string& name
       throw InvalidInput(fmt::format(
           "{}: decompresses to more than {} bytes (the reader's limit)", name, kMaxInputBytes));
     }
-    text.append(chunk.data(), static_cast<std::size_t>(n));
+    text.append(chunk.get(), static_cast<std::size_t>(n));
   }
   int err = Z_OK;
   gzerror(file.get(), &err);
@@ -633,13 +638,13 @@ void append_double(std::string& out, double v) {
   std::array<char, 32> buf{};
   const auto r =
       std::to_chars(buf.data(), buf.data() + buf.size(), v, std::chars_format::general, 17);
-  out.append(buf.data(), r.ptr);
+  out.append(buf.data(), static_cast<std::size_t>(r.ptr - buf.data()));
 }
 
 void append_integer(std::string& out, Index v) {
   std::array<char, 24> buf{};
   const auto r = std::to_chars(buf.data(), buf.data() + buf.size(), v);
-  out.append(buf.data(), r.ptr);
+  out.append(buf.data(), static_cast<std::size_t>(r.ptr - buf.data()));
 }
 
 }  // namespace
