@@ -29,7 +29,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr int kStallIterations = 10;  // iterations without halving the best measure
+constexpr int kStallIterations = 10;  // iterations without progress (see run())
 constexpr Eigen::Index kLanczosMinSize = 80;  // blocks above this size use Lanczos steps
 constexpr Eigen::Index kLanczosSteps = 30;
 
@@ -729,6 +729,8 @@ Result Ipm::run() {
 
   Direction pred, corr;
   double best_merit = kInf;
+  double best_feas = kInf;
+  double progress_mu = kInf;
   int since_best = 0;
   for (int k = 0;; ++k) {
     iterations_ = k;
@@ -743,8 +745,16 @@ Result Ipm::run() {
       record(k, 0, 0, 0);
       return *done;
     }
-    if (best_measure_ < 0.5 * best_merit) {
-      best_merit = best_measure_;
+    // Progress: the best measure halved, or — while the residuals stay within 10× the best
+    // seen — μ halved. The second clause matters when both objectives shrink towards 0 with
+    // μ: the relative gap stays ≈ 1 for many iterations although the method converges
+    // (tests/data/placement/stepB_ms_tc1.dat-s: μ falls 1e3 → 6e-2 with the gap at 0.97).
+    const double feas = std::max(r_.pinf, r_.dinf) / s_.tol_feas_rel;
+    best_feas = std::min(best_feas, feas);
+    const bool mu_progress = r_.mu < 0.5 * progress_mu && feas <= 10 * std::max(best_feas, 1.0);
+    if (best_measure_ < 0.5 * best_merit || mu_progress) {
+      best_merit = std::min(best_merit, best_measure_);
+      progress_mu = std::min(progress_mu, r_.mu);
       since_best = 0;
     } else if (++since_best > kStallIterations) {
       record(k, 0, 0, 0);
