@@ -906,6 +906,36 @@ struct Presolve {
 };
 constexpr double kDependencyTol = 1e-12;
 
+/// Fast path of the dependency check: true when the scaled Gram matrix Gs = D⁻¹ G D⁻¹
+/// (D = diag ‖A_i‖_F, unit diagonal) is clearly positive definite: its blocked Cholesky
+/// factor exists with every pivot above kDependencyTol, and inverse iteration with that factor
+/// (a deterministic start, four steps: a near-dependency is an isolated tiny eigenvalue, which
+/// dominates G⁻¹ after one step) estimates λmin(Gs) above 100·kDependencyTol. Otherwise the
+/// pivoted LDLᵀ below decides. `G` (lower triangle) is overwritten by the factor.
+bool no_dependent_rows(Eigen::MatrixXd& G, const std::vector<double>& norms) {
+  const Index m = G.rows();
+  for (Index j = 0; j < m; ++j) {
+    const double nj = norms[static_cast<std::size_t>(j)];
+    for (Index i = j; i < m; ++i) G(i, j) /= norms[static_cast<std::size_t>(i)] * nj;
+  }
+  const Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(G);  // in place: no m×m copy
+  if (llt.info() != Eigen::Success) return false;
+  const Eigen::VectorXd pivots = llt.matrixLLT().diagonal().array().square();
+  if (!pivots.allFinite() || !(pivots.minCoeff() > kDependencyTol)) return false;
+  Eigen::VectorXd v(m);
+  for (Index i = 0; i < m; ++i) v[i] = 1.0 + 0.5 * std::sin(0.7 * static_cast<double>(i) + 0.3);
+  v.normalize();
+  double rayleigh_inverse = 0;  // vᵀ Gs⁻¹ v ≤ 1/λmin
+  for (int it = 0; it < 4; ++it) {
+    Eigen::VectorXd w = llt.solve(v);
+    rayleigh_inverse = v.dot(w);
+    const double nw = w.norm();
+    if (!std::isfinite(nw) || !(nw > 0)) return false;
+    v = w / nw;
+  }
+  return rayleigh_inverse > 0 && 1.0 / rayleigh_inverse > 100 * kDependencyTol;
+}
+
 Presolve find_dependent_constraints(const Problem& p, detail::SchurAssembler& assembler) {
   Presolve out;
   const Index m = p.num_constraints();
@@ -930,6 +960,11 @@ Presolve find_dependent_constraints(const Problem& p, detail::SchurAssembler& as
       }
     }
     assembler.assemble(I, I, gram);
+    if (static_cast<Index>(nonzero.size()) == m && no_dependent_rows(gram.dense, norms)) {
+      out.keep = nonzero;
+      return out;
+    }
+    assembler.assemble(I, I, gram);  // no_dependent_rows factored it in place
     G = gram.dense.selfadjointView<Eigen::Lower>();
   }
   std::vector<Index> dependent;
