@@ -2,7 +2,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <map>
+#include <unordered_map>
 
 #include <Eigen/Eigenvalues>
 #include <fmt/format.h>
@@ -40,6 +43,36 @@ bool same_expr(const Expr& a, const Expr& b) {
     if (ia || ib) return false;
   }
   return true;
+}
+
+/// A hash that is equal for expressions same_expr() calls equal (entries hashed by value
+/// bits, with −0.0 as 0.0); buckets the duplicate search, which compared every pair.
+std::uint64_t expr_hash(const Expr& e) {
+  std::uint64_t h = 1469598103934665603ULL;  // FNV-1a offset basis
+  const auto mix = [&h](std::uint64_t v) {
+    h ^= v;
+    h *= 1099511628211ULL;
+  };
+  const auto bits = [](double v) {
+    if (v == 0) v = 0.0;
+    std::uint64_t u = 0;
+    std::memcpy(&u, &v, sizeof u);
+    return u;
+  };
+  mix(static_cast<std::uint64_t>(e.rows()));
+  mix(static_cast<std::uint64_t>(e.cols()));
+  const Eigen::MatrixXd& c = e.constant();
+  for (Index k = 0; k < c.size(); ++k) mix(bits(c.data()[k]));
+  const Sparse& t = e.coefficients();
+  mix(static_cast<std::uint64_t>(t.nonZeros()));
+  for (Index k = 0; k < t.outerSize(); ++k) {
+    for (Sparse::InnerIterator it(t, k); it; ++it) {
+      mix(static_cast<std::uint64_t>(k));
+      mix(static_cast<std::uint64_t>(it.row()));
+      mix(bits(it.value()));
+    }
+  }
+  return h;
 }
 
 double lambda_min_sym(const Eigen::MatrixXd& m) {
@@ -134,13 +167,15 @@ CompiledProblem compile(const Problem& problem) {
     double sign;  // +1: E ≥ margin, −1: −E ≥ 0 (second half of an equality)
   };
   std::vector<LpRow> lp_rows;
+  // Earlier non-constant, non-duplicate constraints by expression hash, in order (the first
+  // equal one is the one a duplicate refers to).
+  std::unordered_map<std::uint64_t, std::vector<std::size_t>> by_hash;
   for (std::size_t ci = 0; ci < cons.size(); ++ci) {
     const Constraint& c = cons[ci];
     Placement& pl = out.placement[ci];
-    for (std::size_t prev = 0; prev < ci; ++prev) {
-      if (out.placement[prev].kind != Placement::Kind::kConstant &&
-          out.placement[prev].kind != Placement::Kind::kDuplicate &&
-          cons[prev].relation == c.relation && out.margins[prev] == out.margins[ci] &&
+    std::vector<std::size_t>& candidates = by_hash[expr_hash(c.expr)];
+    for (const std::size_t prev : candidates) {
+      if (cons[prev].relation == c.relation && out.margins[prev] == out.margins[ci] &&
           same_expr(cons[prev].expr, c.expr)) {
         pl.kind = Placement::Kind::kDuplicate;
         pl.duplicate_of = static_cast<Index>(prev);
@@ -148,6 +183,7 @@ CompiledProblem compile(const Problem& problem) {
       }
     }
     if (pl.kind == Placement::Kind::kDuplicate) continue;
+    if (!c.expr.is_constant()) candidates.push_back(ci);
     if (c.expr.is_constant()) {
       pl.kind = Placement::Kind::kConstant;
       const Eigen::MatrixXd& e = c.expr.constant();
