@@ -57,7 +57,10 @@ void register_reproduce(CLI::App& app) {
   };
   auto opts = std::make_shared<Options>();
   cmd->add_option("--json", opts->json, "Write the table as JSON to this file");
-  cmd->add_option("--only", opts->only, "Run only these groups (e.g. sdplib)");
+  std::vector<std::string> groups;
+  for (const auto& [name, produce] : producers()) groups.push_back(name);
+  cmd->add_option("--only", opts->only, "Run only these groups (e.g. sdplib)")
+      ->check(CLI::IsMember(groups));
   cmd->add_flag("--quick", opts->quick, "A smaller, faster set (smoke test)");
   cmd->callback([opts] {
     ReproOptions ro;
