@@ -40,6 +40,7 @@ struct Overrides {
   std::optional<int> max_iterations;
   std::optional<double> wall_seconds;
   bool ms_constraint = false;
+  bool delay_scale = true;  // also compute the certified delay-scale interval (spec §5)
   std::string solver;  // overrides placement.solver
 };
 
@@ -180,6 +181,47 @@ int run(const std::string& file, const std::string& json_path, const Overrides& 
                                                           : std::string("-"));
   }
 
+  // Certified delay-scale interval of the design (spec §5): delays c·τf, c·τg certified
+  // stable (α = 0) at the sharpening orders if any, else the design orders.
+  json delay_scale = nullptr;
+  if (ov.delay_scale) {
+    pl::AnalysisOptions ao;
+    ao.orders = s.sharpen_orders.value_or(s.orders);
+    ao.solve = o.analysis.solve;
+    const pl::DelayScaleReport d = pl::certified_delay_scale(*p.plant, p.delays, s.k, ao);
+    const auto opt = [](const std::optional<double>& v) { return v ? json(*v) : json(nullptr); };
+    delay_scale = json{{"orders", {ao.orders.n1, ao.orders.n2}},
+                       {"certified_at_one", d.certified_at_one},
+                       {"lower", opt(d.lower)},
+                       {"lower_fail", opt(d.lower_fail)},
+                       {"upper", opt(d.upper)},
+                       {"upper_fail", opt(d.upper_fail)},
+                       {"sdps", d.sdps},
+                       {"seconds", d.seconds}};
+    if (print) {
+      const auto show_c = [](const std::optional<double>& v, const char* none) {
+        return v ? fmt::format("{:.4f}", *v) : std::string(none);
+      };
+      if (!d.certified_at_one) {
+        fmt::print("  certified delay scale (orders {}): the design is not certified stable at "
+                   "c = 1 ({} SDPs)\n",
+                   show_orders(ao.orders), d.sdps);
+      } else {
+        fmt::print("  certified delay scale (orders {}, delays c*tau_f, c*tau_g): c in [{}, {}] "
+                   "(lower end: {}; upper end: {}; {} SDPs, {:.2f} s)\n",
+                   show_orders(ao.orders),
+                   show_c(d.lower, "?"),
+                   show_c(d.upper, "?"),
+                   d.lower_fail ? fmt::format("fails at c = {:.4f}", *d.lower_fail)
+                                : std::string("the search's limit"),
+                   d.upper_fail ? fmt::format("fails at c = {:.4f}", *d.upper_fail)
+                                : std::string("the search's limit"),
+                   d.sdps,
+                   d.seconds);
+      }
+    }
+  }
+
   // [check] gains (e.g. the published robust gain): certified α at the design order.
   json checks = json::array();
   for (std::size_t i = 0; i < p.check_gains.size(); ++i) {
@@ -272,7 +314,8 @@ int run(const std::string& file, const std::string& json_path, const Overrides& 
            {"history", history},
            {"k0_analysis", gain_json(g0)},
            {"k_analysis", gain_json(gk)},
-           {"checks", checks}};
+           {"checks", checks},
+           {"delay_scale", delay_scale}};
   write_json(json_path, out, "PlaceError");
   return ok ? kExitOk : kExitFailure;
 }
@@ -298,6 +341,8 @@ void register_place(CLI::App& app) {
   cmd->add_option("--wall-seconds", opts->ov.wall_seconds, "placement.wall_seconds");
   cmd->add_option("--solver", opts->ov.solver, "SDP backend: delaylmi (default), csdp or sdpa");
   cmd->add_flag("--ms-constraint", opts->ov.ms_constraint, "Impose design.Ms in the synthesis");
+  cmd->add_flag("--delay-scale,!--no-delay-scale", opts->ov.delay_scale,
+                "Certified delay-scale interval of the design (spec section 5; on by default)");
   cmd->callback([opts] {
     int code = kExitOk;
     try {

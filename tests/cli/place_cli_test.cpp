@@ -77,6 +77,20 @@ TEST_F(PlaceCliTest, ShortSynthesisJsonHasTheDocumentedKeys) {
   EXPECT_LT(j["abscissa"].get<double>(), -j["certified_alpha"].get<double>());
   EXPECT_GT(j["margin"].get<double>(), 0.0);
   EXPECT_EQ(j["k"].size(), 4U);
+  // The certified delay-scale interval (on by default) brackets c = 1, each end either
+  // bisected against a failed scale or at the search's limit.
+  const nlohmann::json& d = j["delay_scale"];
+  ASSERT_TRUE(d.is_object()) << d.dump();
+  EXPECT_TRUE(d["certified_at_one"].get<bool>());
+  EXPECT_LE(d["lower"].get<double>(), 1.0);
+  EXPECT_GE(d["upper"].get<double>(), 1.0);
+  if (!d["upper_fail"].is_null()) {
+    EXPECT_GT(d["upper_fail"].get<double>(), d["upper"].get<double>());
+  }
+  if (!d["lower_fail"].is_null()) {
+    EXPECT_LT(d["lower_fail"].get<double>(), d["lower"].get<double>());
+  }
+  EXPECT_EQ(d["orders"], (nlohmann::json{1, 1}));
 }
 
 TEST_F(PlaceCliTest, BadPlacementKeysAreNamed) {
