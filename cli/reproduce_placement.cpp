@@ -130,6 +130,34 @@ std::vector<ReproRow> placement_rows(const ReproOptions& options) {
                     fmt::format("spec §6.3: {:.3f}; the paper's robust k has Ms {:.3f}",
                                 ref.ms,
                                 rob_pub.ms)});
+    if (rob.ms <= t.ms) continue;
+    // Ms above the target: the same synthesis with Ms imposed (linearised rows, then the Ms
+    // phase of synthesis.hpp), on the report grid's default spacing.
+    const auto t_ms = std::chrono::steady_clock::now();
+    pl::SynthesisOptions om = o;
+    const rc::LoopGainGrid ms_grid(rec, delays, rc::FrequencyGrid{});
+    om.ms = pl::MsConstraint{.target = t.ms, .rows = ms_grid.rows()};
+    const pl::SynthesisReport sm = pl::synthesise(model, a.k0, a.V, om);
+    const rc::Spectrum spm = rc::delayed_spectrum(plant, delays, sm.k, spectrum);
+    const rc::Robustness robm = rc::robustness(grid, sm.k, t.ms);
+    const double alpha_m = std::max(sm.alpha, sm.sharpened_alpha.value_or(sm.alpha));
+    const bool ok_m = sm.certified && sm.alpha > 0 && spm.stable() && alpha_m < -spm.abscissa() &&
+                      robm.ms <= t.ms;
+    rows.push_back(
+        {group,
+         "LMI design with Ms imposed: Ms / certified alpha",
+         fmt::format("paper's robust k: Ms {:.3f} / {:.4f} 1/s certified", rob_pub.ms,
+                     d_pub.alpha.value_or(std::nan(""))),
+         fmt::format("{:.3f} / {:.4f} 1/s", robm.ms, alpha_m),
+         ok_m ? "ok (meets the target, certified)" : "differs",
+         seconds_since(t_ms),
+         fmt::format("Ms phase at alpha_fix {:.4f}: {}; true decay {:.4f}; {} iterations, {} SDPs "
+                     "(not in the spec's reference runs)",
+                     sm.ms_phase_alpha.value_or(std::nan("")),
+                     sm.ms_phase_stop.empty() ? "not run" : sm.ms_phase_stop,
+                     -spm.abscissa(),
+                     sm.iterations,
+                     sm.sdps)});
   }
   return rows;
 }

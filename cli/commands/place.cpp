@@ -2,6 +2,7 @@
 // problem file. The receptance stage assigns the poles (k0, V); the LMI synthesis picks kr so
 // that every other root of the delayed loop is certified left of −α; the design is checked by
 // the spectrum of the delayed closed loop, Ms and the Nyquist winding.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <complex>
@@ -145,7 +146,7 @@ int run(const std::string& file, const std::string& json_path, const Overrides& 
                "iter", "alpha", "step", "t_A", "t_B", "B status", "beta", "raises", "time s");
     for (const auto& h : s.history) {
       fmt::print("  {:>4}  {:>9.4f}  {:>7.4f}  {:>11.3e}  {:>11.3e}  {:<14}  {:>5}  {:>6}  {:>8.2f}\n",
-                 h.iteration,
+                 fmt::format("{}{}", h.ms_phase ? "*" : "", h.iteration),
                  h.alpha,
                  h.step,
                  h.t_a.value_or(std::nan("")),
@@ -154,6 +155,20 @@ int run(const std::string& file, const std::string& json_path, const Overrides& 
                  h.beta ? fmt::format("{:g}", *h.beta) : std::string("-"),
                  h.raises,
                  h.seconds);
+    }
+    if (s.ms_phase_alpha) {
+      const auto first = std::find_if(s.history.begin(), s.history.end(),
+                                      [](const pl::SynthesisIteration& h) { return h.ms_phase; });
+      fmt::print("  Ms phase (iterations marked *, at alpha_fix = {:.4f}, maximising the distance "
+                 "to -1): {}{}\n",
+                 *s.ms_phase_alpha,
+                 s.ms_phase_stop,
+                 first == s.history.end()
+                     ? std::string()
+                     : fmt::format("; min |1 + L| {:.4f} (Ms {:.4f}) after iteration {}",
+                                   s.history.back().min_distance.value_or(std::nan("")),
+                                   1.0 / s.history.back().min_distance.value_or(std::nan("")),
+                                   s.history.back().iteration));
     }
     fmt::print("  stop: {}; {} iterations, {} SDPs, {:.2f} s\n\n",
                s.stop_reason,
@@ -280,6 +295,8 @@ int run(const std::string& file, const std::string& json_path, const Overrides& 
                        {"b_certified", h.b_certified},
                        {"ms_rows", h.ms_rows},
                        {"min_distance", h.min_distance ? json(*h.min_distance) : json(nullptr)},
+                       {"ms_phase", h.ms_phase},
+                       {"trust", h.trust},
                        {"kr", to_json(h.kr)},
                        {"seconds", h.seconds}});
   }
@@ -311,6 +328,8 @@ int run(const std::string& file, const std::string& json_path, const Overrides& 
            {"sdps", s.sdps},
            {"seconds", s.seconds},
            {"stop_reason", s.stop_reason},
+           {"ms_phase_alpha", s.ms_phase_alpha ? json(*s.ms_phase_alpha) : json(nullptr)},
+           {"ms_phase_stop", s.ms_phase_stop},
            {"history", history},
            {"k0_analysis", gain_json(g0)},
            {"k_analysis", gain_json(gk)},

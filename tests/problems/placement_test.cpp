@@ -318,9 +318,11 @@ TEST(PlacementSynthesisTest, MsConstraintNeverLetsTheDistanceFallBelowTheTarget)
   o.sharpen_orders.reset();
   o.max_iterations = 4;
   o.ms = pl::MsConstraint{.target = 1.75, .rows = grid.rows()};
+  o.ms->phase_iterations = 0;  // the rows only (the Ms phase has its own test)
   const pl::SynthesisReport r = pl::synthesise(arm(), a.k0, a.V, o);
   ASSERT_TRUE(r.certified);
   ASSERT_FALSE(r.history.empty());
+  EXPECT_FALSE(r.ms_phase_alpha.has_value());
   double previous = grid.one_plus_L(a.k0).cwiseAbs().minCoeff();
   for (const auto& h : r.history) {
     ASSERT_TRUE(h.min_distance.has_value());
@@ -329,6 +331,49 @@ TEST(PlacementSynthesisTest, MsConstraintNeverLetsTheDistanceFallBelowTheTarget)
     previous = *h.min_distance;
   }
   EXPECT_GT(r.alpha, *r.start_alpha);
+}
+
+TEST(PlacementSynthesisTest, MsPhaseMeetsTheTargetOnTestCase1) {
+  // TC1 with Ms ≤ 1.75 (k0: Ms 4.70): the α search keeps the distance to −1 but cannot raise
+  // it; the Ms phase (synthesis.hpp) lowers α by 5 %, maximises the linearised distance in a
+  // trust region, then raises α again. Measured (full run, `delaylmi place place_tc1.toml
+  // --ms-constraint`): one phase iteration, Ms 1.7353, certified α 4.7489 at (2,1) — the
+  // paper's robust gain: Ms 1.749, certified α 4.734. Here with a shorter α search.
+  const auto data = problems::flexarm::builtin_data();
+  const analysis::receptance::Receptance rec(problems::flexarm::model(data));
+  const auto delays = problems::flexarm::delays(data);
+  const auto a = assignment(1);
+  const analysis::receptance::LoopGainGrid grid(rec, delays, analysis::receptance::FrequencyGrid{});
+  pl::SynthesisOptions o;
+  o.orders = pl::LegendreOrders{2, 1};
+  o.sharpen_orders.reset();
+  o.max_iterations = 8;
+  o.ms = pl::MsConstraint{.target = 1.75, .rows = grid.rows()};
+  const pl::SynthesisReport r = pl::synthesise(arm(), a.k0, a.V, o);
+  std::cout << "TC1 Ms phase: alpha " << r.alpha << " alpha_fix " << r.ms_phase_alpha.value_or(-99)
+            << " stop " << r.ms_phase_stop << " iterations " << r.iterations << " sdps " << r.sdps
+            << " seconds " << r.seconds << "\n";
+  ASSERT_TRUE(r.certified);
+  ASSERT_TRUE(r.ms_phase_alpha.has_value());
+  EXPECT_EQ(r.ms_phase_stop, "target_met");
+  const double distance = grid.one_plus_L(r.k).cwiseAbs().minCoeff();
+  EXPECT_GE(distance, 1 / 1.75);
+  EXPECT_GE(r.alpha, *r.ms_phase_alpha);
+  EXPECT_GE(r.alpha, 4.0);
+  EXPECT_LE((a.system.G * r.k - a.system.y).norm(), 1e-12);
+  // Every phase iteration ran at α_fix and only ever increased the distance.
+  double previous = 0;
+  for (const auto& h : r.history) {
+    if (!h.ms_phase) continue;
+    EXPECT_EQ(h.alpha, *r.ms_phase_alpha);
+    ASSERT_TRUE(h.min_distance.has_value());
+    EXPECT_GE(*h.min_distance, previous);
+    previous = *h.min_distance;
+  }
+  const auto spec = analysis::receptance::delayed_spectrum(problems::flexarm::model(data), delays,
+                                                            r.k);
+  ASSERT_TRUE(spec.count_verified()) << spec.note;
+  EXPECT_LT(spec.abscissa(), -r.alpha);
 }
 
 }  // namespace

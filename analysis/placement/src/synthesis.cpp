@@ -78,6 +78,13 @@ Eigen::VectorXcd distances(const MsData& d, const VectorXd& kr) {
   return d.z0 - d.aV * kr.cast<std::complex<double>>();
 }
 
+// Step B' of the Ms phase: maximise the smallest linearised distance ρ in a trust region,
+// with the Finsler margin t ≤ t_max.
+struct MsPhaseStep {
+  double t_max = 0;
+  double trust = 0;
+};
+
 StepB step_b(const ScaledModel& model,
              const VectorXd& k0,
              const MatrixXd& V,
@@ -85,7 +92,8 @@ StepB step_b(const ScaledModel& model,
              const VectorXd& y,
              const AnalysisOptions& o,
              double y_box,
-             const MsData& msd) {
+             const MsData& msd,
+             const MsPhaseStep* phase = nullptr) {
   const detail::Layout L0 = detail::make_layout(model, k0, o.orders, o.alpha);
   const detail::Layout Ld = detail::finsler_layout(L0);
   const MatrixXd Ad0 = detail::finsler_constraint(L0);
@@ -108,6 +116,16 @@ StepB step_b(const ScaledModel& model,
   detail::add_margin_constraints(p, Ld, v, &slack, o);
   add_box(p, Expr(yb) + Ze * sp.N, y_box);
   StepB out;
+  std::optional<lmi::Variable> rho_var;
+  if (phase != nullptr) {
+    rho_var = p.scalar("rho");
+    p.add("t_certified", v.t <= phase->t_max);
+    for (Index l = 0; l < V.cols(); ++l) {
+      p.add(fmt::format("trust_upper({})", l + 1), kre(l, 0) <= kr_current(l) + phase->trust);
+      p.add(fmt::format("trust_lower({})", l + 1), kre(l, 0) >= kr_current(l) - phase->trust);
+    }
+    p.maximize(*rho_var);
+  }
   if (msd.ms != nullptr) {
     const Eigen::VectorXcd zc = distances(msd, kr_current);
     const double rho_target = 1.0 / msd.ms->target;
@@ -132,6 +150,10 @@ StepB step_b(const ScaledModel& model,
       const std::complex<double> w = std::conj(zc(i)) / r;
       const double c0 = (w * msd.z0(i)).real();
       const MatrixXd row = (w * msd.aV.row(i)).real();
+      if (rho_var) {
+        p.add(fmt::format("Ms_grid({})", i + 1), c0 - row * kre - Expr(*rho_var) >= 0.0);
+        continue;
+      }
       // Strictly inside at the current kr (an interior point for the solver).
       const double rho = std::min(rho_target, r * (1 - 1e-3));
       p.add(fmt::format("Ms_grid({})", i + 1), c0 - row * kre >= rho);
@@ -201,6 +223,14 @@ void validate_synthesis(const ScaledModel& model,
     }
     if (!(o.ms->activation >= 1.0 / o.ms->target)) {
       throw InvalidInput("placement synthesis: Ms activation radius must be ≥ 1/target");
+    }
+    if (o.ms->phase_iterations < 0 || !(o.ms->phase_alpha_drop >= 0) ||
+        !std::isfinite(o.ms->phase_alpha_drop) || !(o.ms->phase_trust > 0) ||
+        !std::isfinite(o.ms->phase_trust)) {
+      throw InvalidInput(fmt::format(
+          "placement synthesis: Ms phase settings (iterations {}, alpha drop {}, trust {}): "
+          "expected iterations ≥ 0, a finite drop ≥ 0 and a finite trust > 0",
+          o.ms->phase_iterations, o.ms->phase_alpha_drop, o.ms->phase_trust));
     }
   }
   if (o.alpha_goal && !std::isfinite(*o.alpha_goal)) {
@@ -418,6 +448,88 @@ SynthesisReport synthesise(const ScaledModel& model,
   }
   if (rep.stop_reason == "max_iterations" && o.alpha_goal && alpha >= *o.alpha_goal) {
     rep.stop_reason = "alpha_goal";
+  }
+
+  // Ms phase (see MsConstraint): at a lowered α_fix, raise the distance to −1 directly.
+  if (msd.ms != nullptr && msd.ms->phase_iterations > 0 && rep.iterations > 0 &&
+      min_distance(kr) < 1.0 / msd.ms->target) {
+    const double alpha_before = alpha;
+    const double a_fix = alpha - msd.ms->phase_alpha_drop * std::max(1.0, std::abs(alpha));
+    rep.ms_phase_alpha = a_fix;
+    const auto certified_at = [&](const VectorXd& kr_try, double a) {
+      AnalysisOptions x = ao;
+      x.alpha = a;
+      ++rep.sdps;
+      return analyse(model, gain(kr_try), x).certified();
+    };
+    double trust = msd.ms->phase_trust;
+    rep.ms_phase_stop = "iterations";
+    if (!certified_at(kr, a_fix)) {
+      rep.ms_phase_stop = "not_certified";
+    } else {
+      alpha = a_fix;
+      for (int j = 1; j <= msd.ms->phase_iterations; ++j) {
+        if (min_distance(kr) >= 1.0 / msd.ms->target) {
+          rep.ms_phase_stop = "target_met";
+          break;
+        }
+        if (trust < 1e-4) {
+          rep.ms_phase_stop = "trust_region";
+          break;
+        }
+        if (out_of_time()) {
+          rep.ms_phase_stop = "wall_clock";
+          break;
+        }
+        SynthesisIteration h;
+        h.iteration = rep.iterations + 1;
+        h.ms_phase = true;
+        AnalysisOptions x = ao;
+        x.alpha = a_fix;
+        const FinslerReport fa = finsler_analyse(model, gain(kr), x, o.y_box);
+        ++rep.sdps;
+        if (fa.analysis.margin) h.t_a = -*fa.analysis.margin;
+        if (!fa.analysis.margin || fa.Y.size() == 0 || !(*h.t_a < 0)) {
+          rep.ms_phase_stop = "finsler_failure";
+          break;
+        }
+        const MsPhaseStep ps{.t_max = 0.5 * *h.t_a, .trust = trust};
+        const StepB sb = step_b(model, k0, V, kr, fa.Y * model.b, x, o.y_box, msd, &ps);
+        ++rep.sdps;
+        if (sb.analysis.margin) h.t_b = -*sb.analysis.margin;
+        h.b_status = lmi::to_string(sb.analysis.status);
+        h.ms_rows = sb.ms_rows;
+        bool ok = sb.kr.size() == V.cols() && min_distance(sb.kr) > min_distance(kr) + 1e-9;
+        if (ok) ok = sb.analysis.certified() || certified_at(sb.kr, a_fix);
+        if (ok) {
+          h.b_certified = true;
+          kr = sb.kr;
+          trust = std::min(1.5 * trust, 4 * msd.ms->phase_trust);
+        } else {
+          trust *= 0.5;
+        }
+        h.alpha = alpha;
+        h.step = d;
+        h.trust = trust;
+        h.kr = kr;
+        h.min_distance = min_distance(kr);
+        h.seconds = seconds_since(t0);
+        rep.history.push_back(h);
+        rep.iterations = h.iteration;
+      }
+      if (rep.ms_phase_stop == "iterations" && min_distance(kr) >= 1.0 / msd.ms->target) {
+        rep.ms_phase_stop = "target_met";
+      }
+      // Raise α again while certified (the acceptance rule keeps the distance reached):
+      // steps from half the drop, halved on failure down to tol_alpha.
+      for (double dr = 0.5 * (alpha_before - a_fix); dr >= o.tol_alpha && !out_of_time();) {
+        if (direct_ok(kr, alpha + dr, kr)) {
+          alpha += dr;
+        } else {
+          dr *= 0.5;
+        }
+      }
+    }
   }
 
   // Step 2: the final direct-form certificate, verified (§3.5).

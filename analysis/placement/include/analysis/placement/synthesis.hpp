@@ -34,11 +34,24 @@ namespace delaylmi::analysis::placement {
 /// |z| ≥ that bound, strictly satisfied by the current kr — and every accepted step (B,
 /// extrapolation, raise) needs min_i |z_i| ≥ min(1/target, min_i |z_c,i|) − 1e-6 on the whole
 /// grid: the distance to −1 never falls below 1/target, nor below the current one.
+///
+/// Ms phase (spec §6.3, "switch objectives once certified"): the rows above keep the distance
+/// but cannot raise it from a start that violates 1/target. If the α search ends with
+/// min |z| < 1/target, α is lowered to α_fix = α − phase_alpha_drop·max(1, |α|) and the
+/// alternation runs with a new step B: y fixed, maximise ρ subject to Re(z̄_c z(kr))/|z_c| ≥ ρ
+/// at the active grid points, |kr_l − kr_c,l| ≤ Δ (trust region) and the Finsler LMI at α_fix
+/// with margin t ≤ ½·t_A (the current kr satisfies all of it). A step is accepted when it is
+/// certified at α_fix and the true grid distance grows (Δ × 1.5, else Δ / 2); the phase ends
+/// at min |z| ≥ 1/target, Δ < 1e-4 or phase_iterations, and α is then raised again while
+/// certified (the distance kept by the rule above).
 struct MsConstraint {
   double target = 2;        // Ms bound (> 1)
   Eigen::MatrixXcd rows;    // nω × 2N
   double activation = 1.5;  // linearise only where |z_c| ≤ activation (must be ≥ 1/target)
   int neighbours = 3;       // grid points either side of each local minimum
+  int phase_iterations = 40;       // 0: no Ms phase
+  double phase_alpha_drop = 0.05;  // α_fix = α − drop·max(1, |α|)
+  double phase_trust = 0.05;       // first trust-region half-width Δ on each kr_l
 };
 
 struct SynthesisOptions {
@@ -78,6 +91,8 @@ struct SynthesisIteration {
   int raises = 0;                // α raises in step D
   Eigen::VectorXd kr;            // after the iteration
   std::optional<double> min_distance;  // min |1 + L| on the Ms grid (when ms is set)
+  bool ms_phase = false;         // an iteration of the Ms phase (at α_fix, see MsConstraint)
+  double trust = 0;              // Ms phase: the trust-region half-width Δ after the iteration
   double seconds = 0;            // since the start of the synthesis
 };
 
@@ -98,6 +113,9 @@ struct SynthesisReport {
   std::string stop_reason;  // "stall", "alpha_goal", "max_iterations", "wall_clock",
                             // "no_start_certificate", "finsler_failure"
   std::vector<SynthesisIteration> history;
+  std::optional<double> ms_phase_alpha;  // α_fix of the Ms phase, when it ran
+  std::string ms_phase_stop;             // "target_met", "trust_region", "iterations",
+                                         // "wall_clock", "finsler_failure", "not_certified"
 };
 
 /// §6.2 for k = k0 + V kr (k0: 2N, V: 2N × r). Throws receptance::InvalidInput for wrong
