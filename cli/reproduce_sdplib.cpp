@@ -87,6 +87,13 @@ std::vector<ReproRow> sdplib_rows(const ReproOptions& options) {
         row.status = rep.status == "optimal" && err <= tol ? "ok" : "failed";
         row.note = fmt::format("{}; rel. error {:.1e} (tolerance {:.0e}), {} iterations",
                                rep.status, err, tol, r.info.iterations);
+        if (rep.status != "optimal") {
+          // Why it is not certified: the best iterate's residuals against the 1e-8 tolerances.
+          row.note += fmt::format("; best iterate: relative gap {:.1e}, infeasibility {:.1e} / "
+                                  "{:.1e} (tolerance 1e-8)",
+                                  r.info.gap_rel, r.info.primal_infeasibility,
+                                  r.info.dual_infeasibility);
+        }
       }
     } catch (const std::exception& e) {
       row.computed = "-";
