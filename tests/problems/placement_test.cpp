@@ -303,21 +303,32 @@ TEST(PlacementSynthesisTest, BadInputIsRejectedWithTheReason) {
   expect_error(a.k0, a.V, bad, "Ms rows");
 }
 
+// TC1 at (2,1) without sharpening, with Ms ≤ 1.75 on the default grid (k0: Ms 4.70).
+struct Tc1Ms {
+  problems::flexarm::FlexArmData data = problems::flexarm::builtin_data();
+  analysis::receptance::Receptance rec{problems::flexarm::model(data)};
+  analysis::receptance::Delays delays = problems::flexarm::delays(data);
+  analysis::receptance::Assignment a = assignment(1);
+  analysis::receptance::LoopGainGrid grid{rec, delays, analysis::receptance::FrequencyGrid{}};
+  pl::SynthesisOptions options(int max_iterations) const {
+    pl::SynthesisOptions o;
+    o.orders = pl::LegendreOrders{2, 1};
+    o.sharpen_orders.reset();
+    o.max_iterations = max_iterations;
+    o.ms = pl::MsConstraint{.target = 1.75, .rows = grid.rows()};
+    return o;
+  }
+};
+
 TEST(PlacementSynthesisTest, MsConstraintNeverLetsTheDistanceFallBelowTheTarget) {
   // With the Ms rows on, every accepted iterate keeps min|1 + L| on the grid ≥ min(1/Ms,
   // previous) (the acceptance rule of synthesis.hpp), and the certificate still holds. TC1's
   // k0 has Ms 4.70 > 1.75, so the rule is "never worse than the current distance"; α still
   // rises (measured: 1.96 → 4.74 in 11 iterations).
-  const auto data = problems::flexarm::builtin_data();
-  const analysis::receptance::Receptance rec(problems::flexarm::model(data));
-  const auto delays = problems::flexarm::delays(data);
-  const auto a = assignment(1);
-  const analysis::receptance::LoopGainGrid grid(rec, delays, analysis::receptance::FrequencyGrid{});
-  pl::SynthesisOptions o;
-  o.orders = pl::LegendreOrders{2, 1};
-  o.sharpen_orders.reset();
-  o.max_iterations = 4;
-  o.ms = pl::MsConstraint{.target = 1.75, .rows = grid.rows()};
+  const Tc1Ms t;
+  const auto& a = t.a;
+  const auto& grid = t.grid;
+  pl::SynthesisOptions o = t.options(4);
   o.ms->phase_iterations = 0;  // the rows only (the Ms phase has its own test)
   const pl::SynthesisReport r = pl::synthesise(arm(), a.k0, a.V, o);
   ASSERT_TRUE(r.certified);
@@ -339,17 +350,10 @@ TEST(PlacementSynthesisTest, MsPhaseMeetsTheTargetOnTestCase1) {
   // trust region, then raises α again. Measured (full run, `delaylmi place place_tc1.toml
   // --ms-constraint`): one phase iteration, Ms 1.7353, certified α 4.7489 at (2,1) — the
   // paper's robust gain: Ms 1.749, certified α 4.734. Here with a shorter α search.
-  const auto data = problems::flexarm::builtin_data();
-  const analysis::receptance::Receptance rec(problems::flexarm::model(data));
-  const auto delays = problems::flexarm::delays(data);
-  const auto a = assignment(1);
-  const analysis::receptance::LoopGainGrid grid(rec, delays, analysis::receptance::FrequencyGrid{});
-  pl::SynthesisOptions o;
-  o.orders = pl::LegendreOrders{2, 1};
-  o.sharpen_orders.reset();
-  o.max_iterations = 8;
-  o.ms = pl::MsConstraint{.target = 1.75, .rows = grid.rows()};
-  const pl::SynthesisReport r = pl::synthesise(arm(), a.k0, a.V, o);
+  const Tc1Ms t;
+  const auto& a = t.a;
+  const auto& grid = t.grid;
+  const pl::SynthesisReport r = pl::synthesise(arm(), a.k0, a.V, t.options(8));
   std::cout << "TC1 Ms phase: alpha " << r.alpha << " alpha_fix " << r.ms_phase_alpha.value_or(-99)
             << " stop " << r.ms_phase_stop << " iterations " << r.iterations << " sdps " << r.sdps
             << " seconds " << r.seconds << "\n";
@@ -370,8 +374,8 @@ TEST(PlacementSynthesisTest, MsPhaseMeetsTheTargetOnTestCase1) {
     EXPECT_GE(*h.min_distance, previous);
     previous = *h.min_distance;
   }
-  const auto spec = analysis::receptance::delayed_spectrum(problems::flexarm::model(data), delays,
-                                                            r.k);
+  const auto spec = analysis::receptance::delayed_spectrum(problems::flexarm::model(t.data),
+                                                            t.delays, r.k);
   ASSERT_TRUE(spec.count_verified()) << spec.note;
   EXPECT_LT(spec.abscissa(), -r.alpha);
 }

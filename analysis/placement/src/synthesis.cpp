@@ -353,6 +353,16 @@ SynthesisReport synthesise(const ScaledModel& model,
     return analyse(model, gain(kr_try), x).certified();
   };
 
+  // Step A: the Finsler analysis at (kr, x.alpha); y = Y b when its margin t_A < 0 (h.t_a).
+  const auto step_a = [&](const VectorXd& kr_at, const AnalysisOptions& x,
+                          SynthesisIteration& h) -> std::optional<VectorXd> {
+    const FinslerReport fa = finsler_analyse(model, gain(kr_at), x, o.y_box);
+    ++rep.sdps;
+    if (fa.analysis.margin) h.t_a = -*fa.analysis.margin;
+    if (!fa.analysis.margin || fa.Y.size() == 0 || !(*h.t_a < 0)) return std::nullopt;
+    return VectorXd(fa.Y * model.b);
+  };
+
   // A certificate at the start point (α*(k0) was certified; α − back_off is then too, but
   // verify: monotonicity in α is not a theorem of the LMI).
   if (!direct_ok(kr, alpha, kr)) {
@@ -373,14 +383,12 @@ SynthesisReport synthesise(const ScaledModel& model,
     // A: Finsler analysis at (kr, α) → y = Y b.
     AnalysisOptions x = ao;
     x.alpha = alpha;
-    const FinslerReport fa = finsler_analyse(model, gain(kr), x, o.y_box);
-    ++rep.sdps;
-    if (fa.analysis.margin) h.t_a = -*fa.analysis.margin;
-    if (!fa.analysis.margin || fa.Y.size() == 0 || !(*h.t_a < 0)) {
+    const std::optional<VectorXd> ya = step_a(kr, x, h);
+    if (!ya) {
       rep.stop_reason = "finsler_failure";
       break;
     }
-    const VectorXd y = fa.Y * model.b;
+    const VectorXd& y = *ya;
     if (out_of_time()) {
       rep.stop_reason = "wall_clock";
       break;
@@ -486,15 +494,13 @@ SynthesisReport synthesise(const ScaledModel& model,
         h.ms_phase = true;
         AnalysisOptions x = ao;
         x.alpha = a_fix;
-        const FinslerReport fa = finsler_analyse(model, gain(kr), x, o.y_box);
-        ++rep.sdps;
-        if (fa.analysis.margin) h.t_a = -*fa.analysis.margin;
-        if (!fa.analysis.margin || fa.Y.size() == 0 || !(*h.t_a < 0)) {
+        const std::optional<VectorXd> ya = step_a(kr, x, h);
+        if (!ya) {
           rep.ms_phase_stop = "finsler_failure";
           break;
         }
         const MsPhaseStep ps{.t_max = 0.5 * *h.t_a, .trust = trust};
-        const StepB sb = step_b(model, k0, V, kr, fa.Y * model.b, x, o.y_box, msd, &ps);
+        const StepB sb = step_b(model, k0, V, kr, *ya, x, o.y_box, msd, &ps);
         ++rep.sdps;
         if (sb.analysis.margin) h.t_b = -*sb.analysis.margin;
         h.b_status = lmi::to_string(sb.analysis.status);
