@@ -47,6 +47,9 @@ struct Residuals {
   Eigen::VectorXd Rp;  // b − A(X)
   BlockMatrix Rd;      // C − A*(y) − Z
   double pobj = 0, dobj = 0, pinf = 0, dinf = 0, gap = 0, mu = 0;
+  // What rounding alone leaves in pinf, dinf and gap at this point (see Ipm::residuals): a
+  // residual below its floor is noise, so optimality is judged on max(value, floor).
+  double pinf_floor = 0, dinf_floor = 0, gap_floor = 0;
   [[nodiscard]] bool finite() const {
     return std::isfinite(pobj) && std::isfinite(dobj) && std::isfinite(pinf) &&
            std::isfinite(dinf) && std::isfinite(mu);
@@ -191,7 +194,7 @@ class Ipm {
   mutable std::vector<Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>> step_eig_;
   mutable std::size_t last_binding_[2] = {0, 0};  // block that bound the last primal/dual step
   // Workspaces of the operators (A*(·), sym(X T W), trial steps), sized in run().
-  mutable BlockMatrix ws_At_, ws_second_, ws_trial_;
+  mutable BlockMatrix ws_At_, ws_second_, ws_trial_, ws_abs_;
   mutable std::vector<Eigen::MatrixXd> ws_TW_, ws_XTW_, ws_sym_;
 };
 
@@ -239,13 +242,60 @@ Residuals Ipm::residuals(const BlockMatrix& X, const Eigen::VectorXd& y,
   r.dinf = frobenius_norm(r.Rd) / (1 + norm_C_);
   r.gap = std::abs(r.pobj - r.dobj) / (1 + std::abs(r.pobj) + std::abs(r.dobj));
   r.mu = xz / n_total_;
+  // Rounding floors: eps times the sums of absolute values that the residuals are computed
+  // from — ⟨|A_i|, |X|⟩ for A(X), Σ|y_i||A_i| for A*(y), |b_i y_i| and ⟨|C|, |X|⟩ for the
+  // objectives. With a huge y (hinf12: a polished point with A*(y) ≈ 1e12 cancelling against
+  // C − Z) the computed residual can be 0 while the same point evaluated in another order
+  // misses by 4e-4: such a point must not be called optimal.
+  constexpr double eps = std::numeric_limits<double>::epsilon();
+  Eigen::VectorXd ax_abs = Eigen::VectorXd::Zero(p_.num_constraints());
+  BlockMatrix& aty_abs = ws_abs_;
+  for (auto& B : aty_abs.blocks) B.setZero();
+  for (Index i = 0; i < p_.num_constraints(); ++i) {
+    const double yi = std::abs(y[i]);
+    for (const auto& part : p_.A[static_cast<std::size_t>(i)].parts) {
+      const auto b = static_cast<std::size_t>(part.block);
+      const bool diagonal = is_diag(b);
+      const auto& Xb = X.blocks[b];
+      auto& B = aty_abs.blocks[b];
+      for (std::size_t t = 0; t < part.value.size(); ++t) {
+        const double a = std::abs(part.value[t]);
+        const Index row = part.row[t];
+        const Index col = part.col[t];
+        if (diagonal) {
+          ax_abs[i] += a * std::abs(Xb(row, 0));
+          B(row, 0) += yi * a;
+        } else {
+          const double twice = row == col ? 1.0 : 2.0;
+          ax_abs[i] += twice * a * std::abs(Xb(row, col));
+          B(row, col) += yi * a;
+          if (row != col) B(col, row) += yi * a;
+        }
+      }
+    }
+  }
+  double cx_abs = 0;
+  for (const auto& part : p_.C.parts) {
+    const auto b = static_cast<std::size_t>(part.block);
+    for (std::size_t t = 0; t < part.value.size(); ++t) {
+      const Index row = part.row[t];
+      const Index col = part.col[t];
+      const double x = is_diag(b) ? X.blocks[b](row, 0) : X.blocks[b](row, col);
+      cx_abs += (!is_diag(b) && row != col ? 2.0 : 1.0) * std::abs(part.value[t] * x);
+    }
+  }
+  r.pinf_floor = eps * (ax_abs.norm() + norm_b_) / (1 + norm_b_);
+  r.dinf_floor = eps * (frobenius_norm(aty_abs) + norm_C_ + frobenius_norm(Z)) / (1 + norm_C_);
+  r.gap_floor = eps * (p_.b.cwiseProduct(y).cwiseAbs().sum() + cx_abs) /
+                (1 + std::abs(r.pobj) + std::abs(r.dobj));
   return r;
 }
 
 double Ipm::measure(const Residuals& r) const {
   // ≤ 1 exactly when every optimality criterion holds; NaN-safe (NaN gives +inf).
-  const double m = std::max({r.gap / s_.tol_gap_rel, r.pinf / s_.tol_feas_rel,
-                             r.dinf / s_.tol_feas_rel});
+  const double m = std::max({std::max(r.gap, r.gap_floor) / s_.tol_gap_rel,
+                             std::max(r.pinf, r.pinf_floor) / s_.tol_feas_rel,
+                             std::max(r.dinf, r.dinf_floor) / s_.tol_feas_rel});
   return std::isfinite(m) ? m : kInf;
 }
 
@@ -589,8 +639,15 @@ void Ipm::record(int k, double ap, double ad, double sigma) const {
 }
 
 std::string Ipm::residual_text() const {
-  return fmt::format("relative gap {:.2e}, primal infeasibility {:.2e}, dual infeasibility {:.2e}",
-                     r_.gap, r_.pinf, r_.dinf);
+  std::string t =
+      fmt::format("relative gap {:.2e}, primal infeasibility {:.2e}, dual infeasibility {:.2e}",
+                  r_.gap, r_.pinf, r_.dinf);
+  if (r_.gap_floor > s_.tol_gap_rel || r_.pinf_floor > s_.tol_feas_rel ||
+      r_.dinf_floor > s_.tol_feas_rel) {
+    t += fmt::format(" (below what rounding resolves at this point: floors {:.1e}, {:.1e}, {:.1e})",
+                     r_.gap_floor, r_.pinf_floor, r_.dinf_floor);
+  }
+  return t;
 }
 
 std::string Ipm::optimal_message() const { return "optimal: " + residual_text(); }
@@ -643,9 +700,7 @@ std::optional<Result> Ipm::check_termination(int k) {
   if (!r_.finite()) {
     return finish_best(k, "an iterate became non-finite");
   }
-  if (r_.pinf <= s_.tol_feas_rel && r_.dinf <= s_.tol_feas_rel && r_.gap <= s_.tol_gap_rel) {
-    return finish(Status::kOptimal, optimal_message());
-  }
+  if (measure(r_) <= 1.0) return finish(Status::kOptimal, optimal_message());
   if (auto c = primal_infeasibility_certificate()) {
     Result res = finish(Status::kPrimalInfeasible,
                         fmt::format("primal infeasible: y with bᵀy = 1 and λmax(A*(y)) = {:.2e} "
@@ -721,6 +776,7 @@ Result Ipm::run() {
   ws_At_ = zeros(p_.blocks);
   ws_second_ = zeros(p_.blocks);
   ws_trial_ = zeros(p_.blocks);
+  ws_abs_ = zeros(p_.blocks);
   ws_TW_.resize(p_.blocks.size());
   ws_XTW_.resize(p_.blocks.size());
   ws_sym_.resize(p_.blocks.size());

@@ -202,6 +202,20 @@ TEST(SolverTest, IterationLimitIsNotOptimal) {
   EXPECT_THAT(r.info.message, testing::HasSubstr("iteration limit"));
 }
 
+TEST(SolverTest, OptimalIsNeverClaimedBelowTheRoundingFloor) {
+  // A tolerance below what double precision resolves (the residuals are evaluated from sums
+  // whose terms are O(1), so rounding alone leaves ~eps·‖C‖/(1 + ‖C‖) ≈ 2e-16): the verdict
+  // must not be "optimal", and the message says that the floors, not the iteration, stopped it.
+  const auto planted = test::random_sdp::planted_optimum(Spec{{8, 6}, 10, 1.0}, 5);
+  sdp::Settings s;
+  s.tol_gap_rel = 1e-17;
+  s.tol_feas_rel = 1e-17;
+  const auto r = sdp::solve(planted.problem, s);
+  EXPECT_NE(r.status, sdp::Status::kOptimal) << r.info.message;
+  EXPECT_FALSE(r.solution.has_value());
+  EXPECT_THAT(r.info.message, testing::HasSubstr("rounding"));
+}
+
 TEST(SolverTest, IterationLogIsDelivered) {
   const auto planted = test::random_sdp::planted_optimum(Spec{{5}, 4, 1.0}, 4);
   sdp::Settings s;
