@@ -36,6 +36,43 @@ find_package(BLAS REQUIRED)
 if(NOT DELAYLMI_SANITIZE)
   add_compile_definitions(EIGEN_USE_BLAS)
 endif()
+# Static OpenBLAS and SuiteSparse, executables without PIE: start-up time. The dynamic OpenBLAS
+# alone costs ≈ 5 ms per process here (relocating and copying its kernel tables: page faults),
+# CHOLMOD's chain ≈ 2.5 ms more; `delaylmi --version` 16 → 6 ms, a small SDP (control1) 20 →
+# 8 ms wall, measured with hyperfine. The same OpenBLAS build (the pthread variant the dynamic
+# library also is), only linked differently. Falls back to dynamic linking if an archive is missing.
+option(DELAYLMI_STATIC_DEPS "Link OpenBLAS and SuiteSparse (CHOLMOD, AMD, ...) statically" ON)
+set(DELAYLMI_STATIC_DEPS_USED OFF)
+if(DELAYLMI_STATIC_DEPS)
+  find_library(OPENBLAS_STATIC_LIBRARY NAMES libopenblas.a PATH_SUFFIXES openblas-pthread)
+  find_library(GFORTRAN_LIBRARY NAMES libgfortran.so.5 gfortran)
+  find_library(GOMP_LIBRARY NAMES libgomp.so.1 gomp)
+  find_library(METIS_LIBRARY NAMES libmetis.so.5 metis)
+  set(suitesparse_static "")
+  set(suitesparse_missing "")
+  foreach(name cholmod ccolamd camd colamd amd suitesparseconfig)
+    find_library(SUITESPARSE_${name}_STATIC NAMES lib${name}.a)
+    if(SUITESPARSE_${name}_STATIC)
+      list(APPEND suitesparse_static ${SUITESPARSE_${name}_STATIC})
+    else()
+      list(APPEND suitesparse_missing lib${name}.a)
+    endif()
+  endforeach()
+  if(OPENBLAS_STATIC_LIBRARY AND GFORTRAN_LIBRARY AND GOMP_LIBRARY AND METIS_LIBRARY
+     AND NOT suitesparse_missing)
+    set(DELAYLMI_STATIC_DEPS_USED ON)
+    find_package(Threads REQUIRED)
+    set(BLAS_LIBRARIES ${OPENBLAS_STATIC_LIBRARY} ${GFORTRAN_LIBRARY} Threads::Threads m)
+    set(CHOLMOD_STATIC_LIBRARIES ${suitesparse_static} ${METIS_LIBRARY} ${GOMP_LIBRARY}
+      ${BLAS_LIBRARIES})
+    string(APPEND CMAKE_EXE_LINKER_FLAGS " -no-pie")
+    message(STATUS "delaylmi: OpenBLAS and SuiteSparse linked statically (${OPENBLAS_STATIC_LIBRARY})")
+  else()
+    message(STATUS "delaylmi: static OpenBLAS/SuiteSparse not found (${suitesparse_missing}"
+      " openblas=${OPENBLAS_STATIC_LIBRARY} gfortran=${GFORTRAN_LIBRARY} gomp=${GOMP_LIBRARY}"
+      " metis=${METIS_LIBRARY}); linking them dynamically")
+  endif()
+endif()
 link_libraries(${BLAS_LIBRARIES})
 find_package(CHOLMOD REQUIRED)
 find_package(fmt REQUIRED)

@@ -1,10 +1,18 @@
-// The only file that includes Ipopt: an adapter from nlp::SmoothProblem to Ipopt::TNLP.
+// The only file that touches Ipopt: an adapter from nlp::SmoothProblem to Ipopt's C interface.
+//
+// Ipopt is loaded at run time (dlopen), the first time a problem is solved with it, not linked:
+// a linked Ipopt makes every delaylmi process map Ipopt, MUMPS, SCOTCH, gfortran and a second,
+// dynamic OpenBLAS — measured ≈ 4–10 ms of start-up per process (more than solving a small
+// SDP), paid by every `delaylmi sdp solve` although only the receptance optimiser uses Ipopt.
+// The header is still used for the C types and prototypes (decltype only: no symbol is linked).
+#include <dlfcn.h>
+
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
-#include <IpIpoptApplication.hpp>
-#include <IpSolveStatistics.hpp>
-#include <IpTNLP.hpp>
+#include <IpStdCInterface.h>
 #include <fmt/core.h>
 
 #include "analysis/nlp/smooth_problem.hpp"
@@ -12,231 +20,310 @@
 namespace delaylmi::analysis::nlp {
 namespace {
 
-using Ipopt::Index;
-using Ipopt::Number;
-
 // Ipopt's representation of an absent bound (its default nlp_upper_bound_inf is 1e19).
 constexpr double kInfinity = 1e20;
 
 double clamp_inf(double v) { return std::isfinite(v) ? v : (v > 0 ? kInfinity : -kInfinity); }
 
-const char* status_sentence(Ipopt::SolverReturn status) {
+const char* status_sentence(ApplicationReturnStatus status) {
   switch (status) {
-    case Ipopt::SUCCESS:
+    case Solve_Succeeded:
       return "optimal solution found";
-    case Ipopt::MAXITER_EXCEEDED:
-      return "iteration limit reached";
-    case Ipopt::CPUTIME_EXCEEDED:
-      return "time limit reached";
-    case Ipopt::STOP_AT_TINY_STEP:
-      return "stopped at a tiny step";
-    case Ipopt::STOP_AT_ACCEPTABLE_POINT:
+    case Solved_To_Acceptable_Level:
       return "solved to an acceptable level";
-    case Ipopt::LOCAL_INFEASIBILITY:
+    case Infeasible_Problem_Detected:
       return "converged to a point of local infeasibility";
-    case Ipopt::USER_REQUESTED_STOP:
-      return "stopped by a callback";
-    case Ipopt::DIVERGING_ITERATES:
+    case Search_Direction_Becomes_Too_Small:
+      return "stopped at a tiny step";
+    case Diverging_Iterates:
       return "iterates diverging";
-    case Ipopt::RESTORATION_FAILURE:
+    case User_Requested_Stop:
+      return "stopped by a callback";
+    case Maximum_Iterations_Exceeded:
+      return "iteration limit reached";
+    case Maximum_CpuTime_Exceeded:
+      return "time limit reached";
+    case Restoration_Failed:
       return "restoration phase failed";
-    case Ipopt::ERROR_IN_STEP_COMPUTATION:
+    case Error_In_Step_Computation:
       return "error in step computation";
-    case Ipopt::INVALID_NUMBER_DETECTED:
+    case Invalid_Number_Detected:
       return "a callback returned a non-finite number";
+    case Not_Enough_Degrees_Of_Freedom:
+      return "not enough degrees of freedom";
+    case Invalid_Problem_Definition:
+      return "invalid problem definition";
+    case Invalid_Option:
+      return "an option was rejected";
     default:
       return "internal error";
   }
 }
 
-class Adapter : public Ipopt::TNLP {
- public:
-  Adapter(const SmoothProblem& p, SmoothOutcome& out) : p_(p), out_(out) {}
+// The entry points of Ipopt's C interface, resolved once per process.
+struct IpoptApi {
+  decltype(&CreateIpoptProblem) create = nullptr;
+  decltype(&FreeIpoptProblem) free = nullptr;
+  decltype(&AddIpoptStrOption) add_str = nullptr;
+  decltype(&AddIpoptNumOption) add_num = nullptr;
+  decltype(&AddIpoptIntOption) add_int = nullptr;
+  decltype(&SetIntermediateCallback) set_intermediate = nullptr;
+  decltype(&IpoptSolve) solve = nullptr;
+  std::string error;  // why Ipopt is unavailable (empty when loaded)
+};
 
-  bool get_nlp_info(Index& n,
-                    Index& m,
-                    Index& nnz_jac_g,
-                    Index& nnz_h_lag,
-                    IndexStyleEnum& index_style) override {
-    n = static_cast<Index>(p_.x_start.size());
-    m = static_cast<Index>(p_.g_lower.size());
-    nnz_jac_g = n * m;
-    nnz_h_lag = n * (n + 1) / 2;
-    index_style = C_STYLE;
-    return true;
+template <class F>
+bool resolve(void* lib, const char* name, F& f, std::string& error) {
+  f = reinterpret_cast<F>(dlsym(lib, name));
+  if (f == nullptr && error.empty()) error = fmt::format("the Ipopt library has no symbol {}", name);
+  return f != nullptr;
+}
+
+IpoptApi load_ipopt() {
+  IpoptApi api;
+  // The library found at configure time first, then the run-time linker's search by soname.
+  std::string tried;
+  void* lib = nullptr;
+  for (const char* name : {DELAYLMI_IPOPT_LIBRARY, "libipopt.so.1", "libipopt.so"}) {
+    if (name[0] == '\0') continue;
+    lib = dlopen(name, RTLD_NOW | RTLD_LOCAL);
+    if (lib != nullptr) break;
+    const char* why = dlerror();
+    tried += fmt::format("{}{}", tried.empty() ? "" : "; ", why != nullptr ? why : name);
   }
-
-  bool get_bounds_info(
-      Index n, Number* x_l, Number* x_u, Index m, Number* g_l, Number* g_u) override {
-    for (Index i = 0; i < n; ++i) {
-      x_l[i] = clamp_inf(p_.x_lower(i));
-      x_u[i] = clamp_inf(p_.x_upper(i));
-    }
-    for (Index i = 0; i < m; ++i) {
-      g_l[i] = clamp_inf(p_.g_lower(i));
-      g_u[i] = clamp_inf(p_.g_upper(i));
-    }
-    return true;
+  if (lib == nullptr) {
+    api.error = fmt::format(
+        "Ipopt could not be loaded (install the Debian package coinor-libipopt1v5): {}", tried);
+    return api;
   }
+  // The handle is kept for the life of the process (Ipopt keeps static state).
+  resolve(lib, "CreateIpoptProblem", api.create, api.error);
+  resolve(lib, "FreeIpoptProblem", api.free, api.error);
+  resolve(lib, "AddIpoptStrOption", api.add_str, api.error);
+  resolve(lib, "AddIpoptNumOption", api.add_num, api.error);
+  resolve(lib, "AddIpoptIntOption", api.add_int, api.error);
+  resolve(lib, "SetIntermediateCallback", api.set_intermediate, api.error);
+  resolve(lib, "IpoptSolve", api.solve, api.error);
+  return api;
+}
 
-  bool get_starting_point(Index n,
-                          bool init_x,
-                          Number* x,
-                          bool /*init_z*/,
-                          Number* /*z_L*/,
-                          Number* /*z_U*/,
-                          Index /*m*/,
-                          bool /*init_lambda*/,
-                          Number* /*lambda*/) override {
-    if (init_x) {
-      for (Index i = 0; i < n; ++i) x[i] = p_.x_start(i);
-    }
-    return true;
+const IpoptApi& ipopt_api() {
+  static const IpoptApi api = load_ipopt();
+  return api;
+}
+
+// What the callbacks see (Ipopt's user_data).
+struct Context {
+  const SmoothProblem& p;
+  SmoothOutcome& out;
+  int iterations = 0;
+
+  bool check(bool ok, const char* what) {
+    if (!ok && out.message.empty())
+      out.message = fmt::format("the {} could not be evaluated (non-finite)", what);
+    return ok;
   }
+};
 
-  bool eval_f(Index n, const Number* x, bool /*new_x*/, Number& obj_value) override {
-    ++out_.evaluations;
-    return check(p_.objective(map(n, x), obj_value) && std::isfinite(obj_value), "objective");
-  }
+Context& ctx(UserDataPtr user_data) { return *static_cast<Context*>(user_data); }
 
-  bool eval_grad_f(Index n, const Number* x, bool /*new_x*/, Number* grad_f) override {
-    Eigen::VectorXd g(n);
-    if (!check(p_.gradient(map(n, x), g) && g.allFinite(), "objective gradient")) return false;
-    Eigen::Map<Eigen::VectorXd>(grad_f, n) = g;
-    return true;
-  }
+Eigen::Map<const Eigen::VectorXd> map(Index n, const Number* x) {
+  return {x, static_cast<Eigen::Index>(n)};
+}
 
-  bool eval_g(Index n, const Number* x, bool /*new_x*/, Index m, Number* g) override {
-    ++out_.evaluations;
-    Eigen::VectorXd v(m);
-    if (!check(p_.constraints(map(n, x), v) && v.allFinite(), "constraints")) return false;
-    Eigen::Map<Eigen::VectorXd>(g, m) = v;
-    return true;
-  }
+Bool eval_f(Index n, Number* x, Bool /*new_x*/, Number* obj_value, UserDataPtr user_data) {
+  Context& c = ctx(user_data);
+  ++c.out.evaluations;
+  return c.check(c.p.objective(map(n, x), *obj_value) && std::isfinite(*obj_value), "objective")
+             ? TRUE
+             : FALSE;
+}
 
-  bool eval_jac_g(Index n,
-                  const Number* x,
-                  bool /*new_x*/,
-                  Index m,
-                  Index /*nele_jac*/,
-                  Index* iRow,
-                  Index* jCol,
-                  Number* values) override {
-    if (values == nullptr) {
-      Index k = 0;
-      for (Index i = 0; i < m; ++i) {
-        for (Index j = 0; j < n; ++j, ++k) {
-          iRow[k] = i;
-          jCol[k] = j;
-        }
-      }
-      return true;
-    }
-    Eigen::MatrixXd J(m, n);
-    if (!check(p_.jacobian(map(n, x), J) && J.allFinite(), "constraint Jacobian")) return false;
+Bool eval_grad_f(Index n, Number* x, Bool /*new_x*/, Number* grad_f, UserDataPtr user_data) {
+  Context& c = ctx(user_data);
+  Eigen::VectorXd g(n);
+  if (!c.check(c.p.gradient(map(n, x), g) && g.allFinite(), "objective gradient")) return FALSE;
+  Eigen::Map<Eigen::VectorXd>(grad_f, n) = g;
+  return TRUE;
+}
+
+Bool eval_g(Index n, Number* x, Bool /*new_x*/, Index m, Number* g, UserDataPtr user_data) {
+  Context& c = ctx(user_data);
+  ++c.out.evaluations;
+  Eigen::VectorXd v(m);
+  if (!c.check(c.p.constraints(map(n, x), v) && v.allFinite(), "constraints")) return FALSE;
+  Eigen::Map<Eigen::VectorXd>(g, m) = v;
+  return TRUE;
+}
+
+Bool eval_jac_g(Index n,
+                Number* x,
+                Bool /*new_x*/,
+                Index m,
+                Index /*nele_jac*/,
+                Index* iRow,
+                Index* jCol,
+                Number* values,
+                UserDataPtr user_data) {
+  if (values == nullptr) {  // the structure: dense, row by row
     Index k = 0;
     for (Index i = 0; i < m; ++i) {
-      for (Index j = 0; j < n; ++j) values[k++] = J(i, j);
-    }
-    return true;
-  }
-
-  bool eval_h(Index n,
-              const Number* x,
-              bool /*new_x*/,
-              Number obj_factor,
-              Index m,
-              const Number* lambda,
-              bool /*new_lambda*/,
-              Index /*nele_hess*/,
-              Index* iRow,
-              Index* jCol,
-              Number* values) override {
-    if (values == nullptr) {
-      Index k = 0;
-      for (Index i = 0; i < n; ++i) {
-        for (Index j = 0; j <= i; ++j, ++k) {
-          iRow[k] = i;
-          jCol[k] = j;
-        }
+      for (Index j = 0; j < n; ++j, ++k) {
+        iRow[k] = i;
+        jCol[k] = j;
       }
-      return true;
     }
-    Eigen::MatrixXd H(n, n);
-    const Eigen::Map<const Eigen::VectorXd> l(lambda, m);
-    if (!check(p_.hessian(map(n, x), obj_factor, l, H) && H.allFinite(),
+    return TRUE;
+  }
+  Context& c = ctx(user_data);
+  Eigen::MatrixXd J(m, n);
+  if (!c.check(c.p.jacobian(map(n, x), J) && J.allFinite(), "constraint Jacobian")) return FALSE;
+  Index k = 0;
+  for (Index i = 0; i < m; ++i) {
+    for (Index j = 0; j < n; ++j) values[k++] = J(i, j);
+  }
+  return TRUE;
+}
+
+Bool eval_h(Index n,
+            Number* x,
+            Bool /*new_x*/,
+            Number obj_factor,
+            Index m,
+            Number* lambda,
+            Bool /*new_lambda*/,
+            Index /*nele_hess*/,
+            Index* iRow,
+            Index* jCol,
+            Number* values,
+            UserDataPtr user_data) {
+  if (values == nullptr) {  // the structure: the lower triangle, row by row
+    Index k = 0;
+    for (Index i = 0; i < n; ++i) {
+      for (Index j = 0; j <= i; ++j, ++k) {
+        iRow[k] = i;
+        jCol[k] = j;
+      }
+    }
+    return TRUE;
+  }
+  Context& c = ctx(user_data);
+  if (!c.p.hessian) return FALSE;  // not called: limited-memory BFGS is set then
+  Eigen::MatrixXd H(n, n);
+  const Eigen::Map<const Eigen::VectorXd> l(lambda, m);
+  if (!c.check(c.p.hessian(map(n, x), obj_factor, l, H) && H.allFinite(),
                "Hessian of the Lagrangian")) {
-      return false;
-    }
-    Index k = 0;
-    for (Index i = 0; i < n; ++i) {
-      for (Index j = 0; j <= i; ++j) values[k++] = H(i, j);
-    }
-    return true;
+    return FALSE;
   }
+  Index k = 0;
+  for (Index i = 0; i < n; ++i) {
+    for (Index j = 0; j <= i; ++j) values[k++] = H(i, j);
+  }
+  return TRUE;
+}
 
-  void finalize_solution(Ipopt::SolverReturn status,
-                         Index n,
-                         const Number* x,
-                         const Number* /*z_L*/,
-                         const Number* /*z_U*/,
-                         Index m,
-                         const Number* g,
-                         const Number* /*lambda*/,
-                         Number obj_value,
-                         const Ipopt::IpoptData* /*ip_data*/,
-                         Ipopt::IpoptCalculatedQuantities* /*ip_cq*/) override {
-    out_.x = Eigen::Map<const Eigen::VectorXd>(x, n);
-    out_.objective = obj_value;
-    out_.converged = status == Ipopt::SUCCESS || status == Ipopt::STOP_AT_ACCEPTABLE_POINT;
-    double viol = 0;
-    for (Index i = 0; i < m; ++i) {
-      viol = std::max({viol, p_.g_lower(i) - g[i], g[i] - p_.g_upper(i)});
-    }
-    out_.max_violation = viol;
-    if (out_.message.empty()) out_.message = status_sentence(status);
+Bool intermediate(Index /*alg_mod*/,
+                  Index iter_count,
+                  Number /*obj_value*/,
+                  Number /*inf_pr*/,
+                  Number /*inf_du*/,
+                  Number /*mu*/,
+                  Number /*d_norm*/,
+                  Number /*regularization_size*/,
+                  Number /*alpha_du*/,
+                  Number /*alpha_pr*/,
+                  Index /*ls_trials*/,
+                  UserDataPtr user_data) {
+  Context& c = ctx(user_data);
+  c.iterations = std::max(c.iterations, static_cast<int>(iter_count));
+  return TRUE;
+}
+
+// Owns an IpoptProblem.
+class Problem {
+ public:
+  Problem(const IpoptApi& api, IpoptProblem p) : api_(api), p_(p) {}
+  Problem(const Problem&) = delete;
+  Problem& operator=(const Problem&) = delete;
+  ~Problem() {
+    if (p_ != nullptr) api_.free(p_);
+  }
+  [[nodiscard]] IpoptProblem get() const { return p_; }
+
+  // Ipopt's C interface takes char*; it copies the strings.
+  void set(std::string key, std::string value) {
+    require(api_.add_str(p_, key.data(), value.data()) != FALSE, key);
+  }
+  void set(std::string key, int value) { require(api_.add_int(p_, key.data(), value) != FALSE, key); }
+  void set(std::string key, double value) {
+    require(api_.add_num(p_, key.data(), value) != FALSE, key);
   }
 
  private:
-  static Eigen::Map<const Eigen::VectorXd> map(Index n, const Number* x) {
-    return {x, static_cast<Eigen::Index>(n)};
+  static void require(bool ok, const std::string& key) {
+    if (!ok) throw std::invalid_argument(fmt::format("nlp::solve_ipopt: Ipopt rejected option {}", key));
   }
-  bool check(bool ok, const char* what) {
-    if (!ok && out_.message.empty())
-      out_.message = fmt::format("the {} could not be evaluated (non-finite)", what);
-    return ok;
-  }
-
-  const SmoothProblem& p_;
-  SmoothOutcome& out_;
+  const IpoptApi& api_;
+  IpoptProblem p_;
 };
 
 }  // namespace
 
 SmoothOutcome solve_ipopt(const SmoothProblem& problem, const IpoptSettings& settings) {
   const Eigen::Index n = problem.x_start.size();
+  const Eigen::Index m = problem.g_lower.size();
   if (n == 0 || problem.x_lower.size() != n || problem.x_upper.size() != n ||
-      problem.g_lower.size() != problem.g_upper.size() || !problem.objective || !problem.gradient ||
-      (problem.g_lower.size() > 0 && (!problem.constraints || !problem.jacobian))) {
+      problem.g_upper.size() != m || !problem.objective || !problem.gradient ||
+      (m > 0 && (!problem.constraints || !problem.jacobian))) {
     throw std::invalid_argument(
         "nlp::solve_ipopt: inconsistent problem sizes or missing callbacks");
   }
   SmoothOutcome out;
-  const Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
-  app->Options()->SetIntegerValue("print_level", settings.print_level);
-  app->Options()->SetStringValue("sb", "yes");  // no banner: the library never prints
-  app->Options()->SetIntegerValue("max_iter", settings.max_iterations);
-  app->Options()->SetNumericValue("tol", settings.tolerance);
-  if (!problem.hessian) app->Options()->SetStringValue("hessian_approximation", "limited-memory");
-  if (app->Initialize("") != Ipopt::Solve_Succeeded) {
-    out.message = "Ipopt failed to initialise";
+  const IpoptApi& api = ipopt_api();
+  if (!api.error.empty()) {
+    out.message = api.error;
     return out;
   }
-  const Ipopt::SmartPtr<Ipopt::TNLP> tnlp = new Adapter(problem, out);
-  const Ipopt::ApplicationReturnStatus status = app->OptimizeTNLP(tnlp);
-  if (Ipopt::IsValid(app->Statistics())) out.iterations = app->Statistics()->IterationCount();
-  if (out.message.empty())
-    out.message = fmt::format("Ipopt returned status {}", static_cast<int>(status));
+  Eigen::VectorXd xl = problem.x_lower.unaryExpr(&clamp_inf);
+  Eigen::VectorXd xu = problem.x_upper.unaryExpr(&clamp_inf);
+  Eigen::VectorXd gl = problem.g_lower.unaryExpr(&clamp_inf);
+  Eigen::VectorXd gu = problem.g_upper.unaryExpr(&clamp_inf);
+  const auto ni = static_cast<Index>(n);
+  const auto mi = static_cast<Index>(m);
+  Problem ip(api,
+             api.create(ni, xl.data(), xu.data(), mi, gl.data(), gu.data(), ni * mi,
+                        ni * (ni + 1) / 2, /*C-style indices*/ 0, &eval_f, &eval_g, &eval_grad_f,
+                        &eval_jac_g, &eval_h));
+  if (ip.get() == nullptr) {
+    out.message = "Ipopt rejected the problem definition";
+    return out;
+  }
+  ip.set("option_file_name", std::string());  // no ipopt.opt from the working directory
+  ip.set("print_level", settings.print_level);
+  ip.set("sb", std::string("yes"));  // no banner: the library never prints
+  ip.set("max_iter", settings.max_iterations);
+  ip.set("tol", settings.tolerance);
+  if (!problem.hessian) ip.set("hessian_approximation", std::string("limited-memory"));
+  Context c{problem, out};
+  api.set_intermediate(ip.get(), &intermediate);
+
+  Eigen::VectorXd x = problem.x_start;
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(m);
+  double objective = 0;
+  const ApplicationReturnStatus status =
+      api.solve(ip.get(), x.data(), m > 0 ? g.data() : nullptr, &objective, nullptr, nullptr,
+                nullptr, &c);
+  out.iterations = c.iterations;
+  out.converged = status == Solve_Succeeded || status == Solved_To_Acceptable_Level;
+  if (out.evaluations > 0) {
+    out.x = x;
+    out.objective = objective;
+    double viol = 0;
+    for (Eigen::Index i = 0; i < m; ++i)
+      viol = std::max({viol, problem.g_lower(i) - g(i), g(i) - problem.g_upper(i)});
+    out.max_violation = viol;
+  }
+  if (out.message.empty()) out.message = status_sentence(status);
   return out;
 }
 
