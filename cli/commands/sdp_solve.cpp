@@ -59,7 +59,9 @@ int run_solve(const SolveOptions& o) {
   const sdp::SdpaReport rep = sdp::to_sdpa_convention(result);
   if (!o.quiet) {
     fmt::print("status: {}\n", rep.status);
-    fmt::print("{}\n", result.info.message);
+    // The library's message uses its own form (P) min <C,X>, (D) max bᵀy: its "primal" is
+    // SDPA-D and its "dual" SDPA-P, the reverse of the status line above.
+    fmt::print("solver (its primal = SDPA-D, its dual = SDPA-P): {}\n", result.info.message);
     fmt::print("primal objective (SDPA-P, c'x): {:.12e}\n", rep.primal_objective);
     fmt::print("dual objective (SDPA-D, <F0,Y>): {:.12e}\n", rep.dual_objective);
     fmt::print("relative gap {:.3e}, primal infeasibility {:.3e}, dual infeasibility {:.3e}\n",

@@ -29,8 +29,9 @@ class CliTest : public testing::Test {
   }
 
   // Runs the CLI with `args`, returns its exit code; stdout and stderr go to files in dir_.
-  [[nodiscard]] int run(const std::string& args) const {
-    const std::string cmd = std::string("'") + DELAYLMI_CLI_PATH + "' " + args + " > '" +
+  // `env` ("NAME=value ...") is put before the command.
+  [[nodiscard]] int run(const std::string& args, const std::string& env = "") const {
+    const std::string cmd = env + " '" + DELAYLMI_CLI_PATH + "' " + args + " > '" +
                             (dir_ / "stdout").string() + "' 2> '" + (dir_ / "stderr").string() +
                             "'";
     const int status = std::system(cmd.c_str());  // NOLINT(cert-env33-c): test harness
