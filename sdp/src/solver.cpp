@@ -116,11 +116,27 @@ double negative_part_of_min_eigenvalue(const BlockMatrix& V, const std::vector<B
   return std::max(0.0, -lmin);
 }
 
+/// The Cholesky factor of the scaled Gram matrix Gs = D⁻¹ G D⁻¹ (G_ij = <A_i, A_j>,
+/// D = diag ‖A_i‖_F) that the dependency presolve computed: G⁻¹ = D⁻¹ Gs⁻¹ D⁻¹.
+struct GramFactor {
+  Eigen::MatrixXd L;          // lower triangle significant
+  std::vector<double> norms;  // D
+  void solve(Eigen::VectorXd& x) const {
+    for (Index i = 0; i < x.size(); ++i) x[i] /= norms[static_cast<std::size_t>(i)];
+    L.triangularView<Eigen::Lower>().solveInPlace(x);
+    L.triangularView<Eigen::Lower>().transpose().solveInPlace(x);
+    for (Index i = 0; i < x.size(); ++i) x[i] /= norms[static_cast<std::size_t>(i)];
+  }
+};
+
 class Ipm {
  public:
-  /// `assembler` must have been built from `p` (the presolve's is reused: it is not cheap).
-  Ipm(const Problem& p, const Settings& s, detail::SchurAssembler assembler)
-      : p_(p), s_(s), assembler_(std::move(assembler)) {}
+  /// `assembler` must have been built from `p` (the presolve's is reused: it is not cheap),
+  /// and `gram`, if given, from `p` too (then the Gram matrix is not assembled and factored
+  /// a second time).
+  Ipm(const Problem& p, const Settings& s, detail::SchurAssembler assembler,
+      std::optional<GramFactor> gram = std::nullopt)
+      : p_(p), s_(s), assembler_(std::move(assembler)), gram_dense_(std::move(gram)) {}
   Result run();
 
  private:
@@ -167,6 +183,7 @@ class Ipm {
   SchurMatrix M_;
   std::unique_ptr<SchurSolver> gram_solver_;  // factor of G = [<A_i, A_j>]
   SchurMatrix G_;
+  std::optional<GramFactor> gram_dense_;  // the presolve's factor, used instead if present
   bool gram_ok_ = false;
   Clock::time_point t0_;
 
@@ -319,7 +336,11 @@ bool Ipm::polish() {
   BlockMatrix Xp = X_;
   if (gram_ok_ && r_.pinf > 0) {
     Eigen::VectorXd d = r_.Rp;
-    gram_solver_->solve(d);
+    if (gram_dense_) {
+      gram_dense_->solve(d);
+    } else {
+      gram_solver_->solve(d);
+    }
     const BlockMatrix corr = apply_At(p_, d);
     for (std::size_t k = 0; k < p_.blocks.size(); ++k) Xp.blocks[k] += corr.blocks[k];
   }
@@ -752,9 +773,11 @@ Result Ipm::run() {
                   assembler_.density());
 
   // Gram matrix G = [<A_i, A_j>] = M at X = Z = I, same pattern and backend as M.
-  gram_solver_ = make_schur_solver(kind);
-  assembler_.prepare(gram_solver_->storage(), G_);
-  {
+  if (gram_dense_) {
+    gram_ok_ = m > 0;
+  } else {
+    gram_solver_ = make_schur_solver(kind);
+    assembler_.prepare(gram_solver_->storage(), G_);
     BlockMatrix I = zeros(p_.blocks);
     for (std::size_t k = 0; k < p_.blocks.size(); ++k) {
       if (is_diag(k)) {
@@ -959,6 +982,7 @@ struct Presolve {
   std::vector<Index> keep;            // constraints passed to the interior-point method
   std::optional<Certificate> farkas;  // (P) infeasible from inconsistent dependent rows
   Index removed = 0;
+  std::optional<GramFactor> gram;     // from the fast path (no dependent rows)
 };
 constexpr double kDependencyTol = 1e-12;
 
@@ -1018,6 +1042,7 @@ Presolve find_dependent_constraints(const Problem& p, detail::SchurAssembler& as
     assembler.assemble(I, I, gram);
     if (static_cast<Index>(nonzero.size()) == m && no_dependent_rows(gram.dense, norms)) {
       out.keep = nonzero;
+      out.gram = GramFactor{std::move(gram.dense), std::move(norms)};
       return out;
     }
     assembler.assemble(I, I, gram);  // no_dependent_rows factored it in place
@@ -1138,7 +1163,7 @@ Result solve_validated(const Problem& problem, const Settings& settings) {
     return r;
   }
   if (pre.removed == 0) {
-    Ipm ipm(problem, settings, std::move(assembler));
+    Ipm ipm(problem, settings, std::move(assembler), std::move(pre.gram));
     return ipm.run();
   }
   // Solve without the redundant rows; their multipliers are 0 (A*(y) is unchanged).
