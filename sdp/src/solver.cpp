@@ -30,6 +30,12 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kStallIterations = 10;  // iterations without progress (see run())
+// A shorter stall: this many iterations without progress, each with both step lengths below
+// kShortStep — the method is stuck, typically diverging on an infeasible problem (infp1: the
+// steps fall to 1e-2…1e-4 from iteration 2 while <C,X> grows), and the Farkas SDPs of solve()
+// decide sooner.
+constexpr int kStuckIterations = 4;
+constexpr double kShortStep = 0.1;
 constexpr Eigen::Index kLanczosMinSize = 80;  // blocks above this size use Lanczos steps
 constexpr Eigen::Index kLanczosSteps = 30;
 
@@ -811,6 +817,7 @@ Result Ipm::run() {
   double best_feas = kInf;
   double progress_mu = kInf;
   int since_best = 0;
+  int short_steps = 0;  // consecutive iterations with both step lengths below kShortStep
   for (int k = 0;; ++k) {
     iterations_ = k;
     r_ = residuals(X_, y_, Z_);
@@ -839,6 +846,11 @@ Result Ipm::run() {
       record(k, 0, 0, 0);
       return finish_best(k, fmt::format("stalled: no progress in {} iterations",
                                         kStallIterations));
+    } else if (since_best >= kStuckIterations && short_steps >= kStuckIterations) {
+      record(k, 0, 0, 0);
+      return finish_best(k, fmt::format("stalled: no progress in {} iterations with steps "
+                                        "below {}",
+                                        since_best, kShortStep));
     }
     const auto tc = Clock::now();
     const bool in_cone = factor_cones();
@@ -969,6 +981,7 @@ Result Ipm::run() {
     record(k, ap_taken, ad_taken, sigma);
     last_ap_ = ap_taken;
     last_ad_ = ad_taken;
+    short_steps = std::max(ap_taken, ad_taken) < kShortStep ? short_steps + 1 : 0;
     y_ += ad_taken * corr.dy;
   }
 }
