@@ -12,10 +12,12 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <utility>
+#include <vector>
 
 #include <fmt/core.h>
 
@@ -72,6 +74,46 @@ void sym_product(const Eigen::MatrixXd& X, const Eigen::MatrixXd& T, const Eigen
   TW.noalias() = T * W;
   XTW.noalias() = X * TW;
   out = 0.5 * (XTW + XTW.transpose());
+}
+
+/// The union of the entries of every A_i in one symmetric block, when it is sparse enough
+/// that sym(X T W) is cheaper on it than by dense products (T = A*(v) has no entry outside it,
+/// and <A_i, ·> reads no entry outside it).
+struct OperatorPattern {
+  bool sparse = false;
+  std::vector<Index> fr, fc;  // full pattern (both triangles)
+  std::vector<Index> ur, uc;  // upper triangle (r ≤ c)
+  std::vector<double> tv;     // workspace: T at the full pattern
+};
+
+/// out := sym(X T W) on the pattern of `op` (zero elsewhere), for symmetric X and T with no
+/// entry outside the pattern: TW = T W column by column from the pattern (nnz·n), then
+/// (X TW)(r, c) = X(:, r)·TW(:, c) only where the pattern has an entry (2·nnz·n).
+void sparse_sym_product(const Eigen::MatrixXd& X, const Eigen::MatrixXd& T,
+                        const Eigen::MatrixXd& W, OperatorPattern& op, Eigen::MatrixXd& TW,
+                        Eigen::MatrixXd& out) {
+  const Index n = X.rows();
+  const std::size_t nnz = op.fr.size();
+  op.tv.resize(nnz);
+  for (std::size_t e = 0; e < nnz; ++e) op.tv[e] = T(op.fr[e], op.fc[e]);
+  TW.resize(n, n);
+  const Index* fr = op.fr.data();
+  const Index* fc = op.fc.data();
+  const double* tv = op.tv.data();
+  for (Index j = 0; j < n; ++j) {
+    double* col = TW.col(j).data();
+    const double* w = W.col(j).data();
+    std::fill(col, col + n, 0.0);
+    for (std::size_t e = 0; e < nnz; ++e) col[fr[e]] += tv[e] * w[fc[e]];
+  }
+  out.setZero(n, n);
+  for (std::size_t e = 0; e < op.ur.size(); ++e) {
+    const Index r = op.ur[e];
+    const Index c = op.uc[e];
+    const double f_rc = X.col(r).dot(TW.col(c));
+    const double f_cr = r == c ? f_rc : X.col(c).dot(TW.col(r));
+    out(r, c) = out(c, r) = 0.5 * (f_rc + f_cr);
+  }
 }
 
 /// out := A*(y), the same operations in the same order as apply_At, into an existing block
@@ -165,6 +207,9 @@ class Ipm {
   [[nodiscard]] double max_step(const BlockMatrix& dV, bool primal) const;
   /// M·v through the operators, A(X A*(v) Z⁻¹), without the assembled M.
   [[nodiscard]] Eigen::VectorXd schur_operator(const Eigen::VectorXd& v) const;
+  /// Chooses, per symmetric block, the sparse path of schur_operator: when the union of the
+  /// A_i's entries has at most n²/16 entries (mcp: the diagonal; the dense products cost 2n³).
+  void setup_operator_patterns();
   /// Iterative refinement of M dy = rhs against schur_operator (CSDP's device): near the
   /// optimum M is ill-conditioned and the assembled M and the operator that defines dX differ
   /// by rounding; without this the primal residual A(X) − b grows in the last iterations.
@@ -219,6 +264,8 @@ class Ipm {
   // Workspaces of the operators (A*(·), sym(X T W), trial steps), sized in run().
   mutable BlockMatrix ws_At_, ws_second_, ws_trial_, ws_abs_;
   mutable std::vector<Eigen::MatrixXd> ws_TW_, ws_XTW_, ws_sym_;
+  // Per block: the sparse path of schur_operator (set up in run()).
+  mutable std::vector<OperatorPattern> op_pattern_;
 };
 
 void Ipm::initial_point() {
@@ -439,12 +486,52 @@ void Ipm::direction(double target, const Direction* pred, Direction& d) {
   }
 }
 
+void Ipm::setup_operator_patterns() {
+  const std::size_t nb = p_.blocks.size();
+  std::vector<std::vector<std::pair<Index, Index>>> upper(nb);
+  for (const auto& A : p_.A) {
+    for (const auto& part : A.parts) {
+      const auto k = static_cast<std::size_t>(part.block);
+      if (is_diag(k)) continue;
+      for (std::size_t t = 0; t < part.value.size(); ++t) {
+        upper[k].emplace_back(std::min(part.row[t], part.col[t]), std::max(part.row[t], part.col[t]));
+      }
+    }
+  }
+  op_pattern_.assign(nb, OperatorPattern{});
+  for (std::size_t k = 0; k < nb; ++k) {
+    if (is_diag(k)) continue;
+    auto& u = upper[k];
+    std::sort(u.begin(), u.end());
+    u.erase(std::unique(u.begin(), u.end()), u.end());
+    const auto n = static_cast<double>(p_.blocks[k].size);
+    const double full = 2.0 * static_cast<double>(u.size());
+    if (!(n >= 16 && full <= n * n / 16)) continue;
+    OperatorPattern& op = op_pattern_[k];
+    op.sparse = true;
+    for (const auto& [r, c] : u) {
+      op.ur.push_back(r);
+      op.uc.push_back(c);
+      op.fr.push_back(r);
+      op.fc.push_back(c);
+      if (r != c) {
+        op.fr.push_back(c);
+        op.fc.push_back(r);
+      }
+    }
+  }
+}
+
 Eigen::VectorXd Ipm::schur_operator(const Eigen::VectorXd& v) const {
   BlockMatrix& T = ws_At_;
   apply_At_into(p_, v, T);
   for (std::size_t k = 0; k < p_.blocks.size(); ++k) {
     if (is_diag(k)) {
       T.blocks[k] = X_.blocks[k].cwiseProduct(T.blocks[k]).cwiseProduct(W_.blocks[k]);
+    } else if (op_pattern_[k].sparse) {
+      sparse_sym_product(X_.blocks[k], T.blocks[k], W_.blocks[k], op_pattern_[k], ws_TW_[k],
+                         ws_sym_[k]);
+      T.blocks[k].swap(ws_sym_[k]);
     } else {
       sym_product(X_.blocks[k], T.blocks[k], W_.blocks[k], ws_TW_[k], ws_XTW_[k], ws_sym_[k]);
       T.blocks[k].swap(ws_sym_[k]);
@@ -809,6 +896,7 @@ Result Ipm::run() {
   ws_TW_.resize(p_.blocks.size());
   ws_XTW_.resize(p_.blocks.size());
   ws_sym_.resize(p_.blocks.size());
+  setup_operator_patterns();
   W_ = zeros(p_.blocks);
   initial_point();
 
