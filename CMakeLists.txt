@@ -42,7 +42,6 @@ endif()
 # 8 ms wall, measured with hyperfine. The same OpenBLAS build (the pthread variant the dynamic
 # library also is), only linked differently. Falls back to dynamic linking if an archive is missing.
 option(DELAYLMI_STATIC_DEPS "Link OpenBLAS and SuiteSparse (CHOLMOD, AMD, ...) statically" ON)
-set(DELAYLMI_STATIC_DEPS_USED OFF)
 if(DELAYLMI_STATIC_DEPS)
   find_library(OPENBLAS_STATIC_LIBRARY NAMES libopenblas.a PATH_SUFFIXES openblas-pthread)
   find_library(GFORTRAN_LIBRARY NAMES libgfortran.so.5 gfortran)
@@ -60,7 +59,6 @@ if(DELAYLMI_STATIC_DEPS)
   endforeach()
   if(OPENBLAS_STATIC_LIBRARY AND GFORTRAN_LIBRARY AND GOMP_LIBRARY AND METIS_LIBRARY
      AND NOT suitesparse_missing)
-    set(DELAYLMI_STATIC_DEPS_USED ON)
     find_package(Threads REQUIRED)
     set(BLAS_LIBRARIES ${OPENBLAS_STATIC_LIBRARY} ${GFORTRAN_LIBRARY} Threads::Threads m)
     set(CHOLMOD_STATIC_LIBRARIES ${suitesparse_static} ${METIS_LIBRARY} ${GOMP_LIBRARY}
