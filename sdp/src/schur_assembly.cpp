@@ -201,6 +201,8 @@ void assemble_dense_block(const BlockPlan& plan, const Eigen::MatrixXd& X,
   Eigen::MatrixXd H;
   Eigen::MatrixXd Ht;
   Eigen::MatrixXd WK;
+  Eigen::MatrixXd Xt;  // Xᵀ, formed when F3 is first used in this block
+  bool have_Xt = false;
   for (std::size_t a = 0; a < plan.parts.size(); ++a) {
     const ConstraintPart& pa = plan.parts[a];
     const auto k = static_cast<Index>(pa.support.size());
@@ -243,17 +245,25 @@ void assemble_dense_block(const BlockPlan& plan, const Eigen::MatrixXd& X,
         sink(a, b, s);
       }
     } else {
-      // F3: Σ_{(p,q)∈A_a} Σ_{(r,s)∈A_b} A_a[p,q] A_b[r,s] X[q,r] W[s,p].
+      // F3: Σ_{(p,q)∈A_a} Σ_{(r,s)∈A_b} A_a[p,q] A_b[r,s] X[q,r] W[s,p]. X[q,r] is read as
+      // Xᵀ[r,q] (an exact transpose, not the symmetry of X: the same numbers), so that both
+      // factors come from one column (q of Xᵀ, p of W) instead of a row of X.
+      if (!have_Xt) {
+        Xt = X.transpose();
+        have_Xt = true;
+      }
       for (std::size_t b = a; b < plan.parts.size(); ++b) {
         const ConstraintPart& pb = plan.parts[b];
+        const double* fv_b = pb.fv.data();
+        const Index* fr_b = pb.fr.data();
+        const Index* fc_b = pb.fc.data();
+        const std::size_t len_b = pb.fv.size();
         double s = 0;
         for (std::size_t t = 0; t < pa.fv.size(); ++t) {
-          const Index p = pa.fr[t];
-          const Index q = pa.fc[t];
+          const double* xq = Xt.data() + pa.fc[t] * plan.n;
+          const double* wp = W.data() + pa.fr[t] * plan.n;
           double inner = 0;
-          for (std::size_t u = 0; u < pb.fv.size(); ++u) {
-            inner += pb.fv[u] * X(q, pb.fr[u]) * W(pb.fc[u], p);
-          }
+          for (std::size_t u = 0; u < len_b; ++u) inner += fv_b[u] * xq[fr_b[u]] * wp[fc_b[u]];
           s += pa.fv[t] * inner;
         }
         sink(a, b, s);

@@ -185,7 +185,8 @@ class Ipm {
   Ipm(const Problem& p, const Settings& s, detail::SchurAssembler assembler,
       std::optional<GramFactor> gram = std::nullopt)
       : p_(p), s_(s), assembler_(std::move(assembler)), gram_dense_(std::move(gram)) {}
-  Result run();
+  /// `t0`: when the solve began (solve_seconds and the time limit include the presolve).
+  Result run(Clock::time_point t0);
 
  private:
   [[nodiscard]] bool is_diag(std::size_t k) const {
@@ -232,6 +233,7 @@ class Ipm {
   detail::SchurAssembler assembler_;
   std::unique_ptr<SchurSolver> schur_solver_;
   SchurMatrix M_;
+  bool shifted_before_ = false;  // some M needed a diagonal shift: factor copies of M from now
   std::unique_ptr<SchurSolver> gram_solver_;  // factor of G = [<A_i, A_j>]
   SchurMatrix G_;
   std::optional<GramFactor> gram_dense_;  // the presolve's factor, used instead if present
@@ -845,8 +847,8 @@ std::optional<Result> Ipm::check_termination(int k) {
   return std::nullopt;
 }
 
-Result Ipm::run() {
-  t0_ = Clock::now();
+Result Ipm::run(Clock::time_point t0) {
+  t0_ = t0;
   C_ = to_dense(p_.C, p_.blocks);
   norm_b_ = p_.b.norm();
   norm_C_ = frobenius_norm(p_.C);
@@ -881,7 +883,7 @@ Result Ipm::run() {
     }
     assembler_.assemble(I, I, G_);
     gram_solver_->analyze(G_);
-    gram_ok_ = m > 0 && gram_solver_->factorize(G_).status == FactorStatus::kOk;
+    gram_ok_ = m > 0 && gram_solver_->factorize_in_place(G_).status == FactorStatus::kOk;
   }
   chol_X_.resize(p_.blocks.size());
   chol_Z_.resize(p_.blocks.size());
@@ -951,14 +953,31 @@ Result Ipm::run() {
     const auto ts = Clock::now();
     assembler_.assemble(X_, W_, M_);
     info_.schur_seconds += seconds_since(ts);
-    const auto tf = Clock::now();
-    FactorReport fr = schur_solver_->factorize(M_);
+    auto tf = Clock::now();
+    // In place (dense M: no m×m copy) until M first needs a shift; a failed in-place attempt
+    // has overwritten M_, so that retry assembles M again, and from then on M is factored
+    // from a copy (a near-singular M tends to stay so: qap8/qap10 need 16 shifts).
+    const double max_diagonal = M_.max_diagonal();
+    FactorReport fr = shifted_before_ ? schur_solver_->factorize(M_)
+                                      : schur_solver_->factorize_in_place(M_);
+    double shift = 0;
     for (int attempt = 0; fr.status == FactorStatus::kNotPositiveDefinite && attempt < 3;
          ++attempt) {
-      // Near-singular M: add a documented diagonal shift 1e-14·10^(2·attempt)·max M_ii.
-      const double shift = 1e-14 * std::pow(100.0, attempt) * std::max(M_.max_diagonal(), 1e-300);
-      M_.add_to_diagonal(shift);
+      // Near-singular M: add a documented diagonal shift, growing by 1e-14·10^(2·attempt)·max M_ii.
+      const double increment = 1e-14 * std::pow(100.0, attempt) * std::max(max_diagonal + shift, 1e-300);
+      shift += increment;
       ++info_.schur_shifts;
+      if (shifted_before_) {
+        M_.add_to_diagonal(increment);
+      } else {
+        shifted_before_ = true;
+        info_.factor_seconds += seconds_since(tf);
+        const auto tr = Clock::now();
+        assembler_.assemble(X_, W_, M_);
+        M_.add_to_diagonal(shift);
+        info_.schur_seconds += seconds_since(tr);
+        tf = Clock::now();
+      }
       fr = schur_solver_->factorize(M_);
     }
     info_.factor_seconds += seconds_since(tf);
@@ -1265,7 +1284,7 @@ Result solve_validated(const Problem& problem, const Settings& settings) {
   }
   if (pre.removed == 0) {
     Ipm ipm(problem, settings, std::move(assembler), std::move(pre.gram));
-    return ipm.run();
+    return ipm.run(t0);
   }
   // Solve without the redundant rows; their multipliers are 0 (A*(y) is unchanged).
   Problem reduced;
@@ -1277,7 +1296,7 @@ Result solve_validated(const Problem& problem, const Settings& settings) {
     reduced.b[static_cast<Index>(a)] = problem.b[pre.keep[a]];
   }
   Ipm ipm(reduced, settings, detail::SchurAssembler(reduced));
-  Result r = ipm.run();
+  Result r = ipm.run(t0);
   auto expand = [&](const Eigen::VectorXd& yr) {
     Eigen::VectorXd y = Eigen::VectorXd::Zero(m);
     for (std::size_t a = 0; a < pre.keep.size(); ++a) y[pre.keep[a]] = yr[static_cast<Index>(a)];

@@ -70,6 +70,43 @@ TEST_P(SchurSolverTest, IndefiniteMatrixIsReportedNotSolved) {
   }
 }
 
+TEST_P(SchurSolverTest, InPlaceFactorisationSolvesLikeTheCopy) {
+  const Eigen::Index n = 40;
+  const Eigen::MatrixXd M = spd_with_condition(n, 1e6, 5);
+  auto copying = sdp::make_schur_solver(GetParam());
+  auto in_place = sdp::make_schur_solver(GetParam());
+  const auto s = to_storage(M, copying->storage());
+  auto t = to_storage(M, in_place->storage());
+  copying->analyze(s);
+  in_place->analyze(t);
+  ASSERT_EQ(copying->factorize(s).status, sdp::FactorStatus::kOk);
+  for (int repeat = 0; repeat < 2; ++repeat) {
+    if (repeat == 1) t = to_storage(M, in_place->storage());  // refilled, as each iteration
+    ASSERT_EQ(in_place->factorize_in_place(t).status, sdp::FactorStatus::kOk);
+    const Eigen::VectorXd r = Eigen::VectorXd::LinSpaced(n, -1, 2);
+    Eigen::VectorXd x = r;
+    Eigen::VectorXd y = r;
+    copying->solve(x);
+    in_place->solve(y);
+    EXPECT_EQ(x, y);  // same algorithm, same rounding
+    EXPECT_LE((M * y - r).norm() / r.norm(), 100 * 1e6 * 2.2e-16);
+  }
+  // After an in-place factorisation the copying one still works (and vice versa).
+  ASSERT_EQ(in_place->factorize(s).status, sdp::FactorStatus::kOk);
+  Eigen::VectorXd z = Eigen::VectorXd::Ones(n);
+  in_place->solve(z);
+  EXPECT_LE((M * z - Eigen::VectorXd::Ones(n)).norm() / std::sqrt(double(n)), 100 * 1e6 * 2.2e-16);
+}
+
+TEST_P(SchurSolverTest, InPlaceReportsAnIndefiniteMatrix) {
+  Eigen::MatrixXd M = spd_with_condition(10, 10, 3);
+  M(4, 4) = -5;
+  auto solver = sdp::make_schur_solver(GetParam());
+  auto s = to_storage(M, solver->storage());
+  solver->analyze(s);
+  EXPECT_EQ(solver->factorize_in_place(s).status, sdp::FactorStatus::kNotPositiveDefinite);
+}
+
 INSTANTIATE_TEST_SUITE_P(Backends, SchurSolverTest,
                          testing::Values(sdp::SchurSolverKind::kDense,
                                          sdp::SchurSolverKind::kCholmod),

@@ -59,6 +59,11 @@ class SchurSolver {
   virtual void analyze(const SchurMatrix& m) = 0;
   /// Numeric factorisation, every iteration. Does not modify `m`.
   virtual FactorReport factorize(const SchurMatrix& m) = 0;
+  /// The same factorisation, allowed to overwrite `m` with the factor (the dense backend
+  /// factors its lower triangle in place: no m×m copy, no second m×m allocation). Afterwards
+  /// `m` holds no usable Schur matrix, also when the factorisation fails; solve() keeps
+  /// working until `m` is modified or destroyed. Default: factorize(m).
+  virtual FactorReport factorize_in_place(SchurMatrix& m) { return factorize(m); }
   /// Solves M x = rhs in place with the last successful factorisation.
   virtual void solve(Eigen::Ref<Eigen::VectorXd> rhs_then_solution) const = 0;
   [[nodiscard]] virtual BackendStats stats() const = 0;
