@@ -38,6 +38,9 @@ constexpr int kStallIterations = 10;  // iterations without progress (see run())
 // decide sooner.
 constexpr int kStuckIterations = 4;
 constexpr double kShortStep = 0.1;
+// A candidate Farkas ray X/(−<C,X>) is projected onto A(X) = 0 when its violation is within
+// this factor of tol_infeas (dual_infeasibility_certificate).
+constexpr double kRayProjectionRange = 1e4;
 constexpr Eigen::Index kLanczosMinSize = 80;  // blocks above this size use Lanczos steps
 constexpr Eigen::Index kLanczosSteps = 30;
 
@@ -728,12 +731,31 @@ std::optional<Certificate> Ipm::dual_infeasibility_certificate() const {
   // A(X) = b − Rp exactly, so the scaled iterate X / (−<C,X>) is the candidate.
   if (!(r_.pobj < 0)) return std::nullopt;
   const double violation = (p_.b - r_.Rp).norm() / (-r_.pobj);
-  if (!(violation <= s_.tol_infeas)) return std::nullopt;
+  if (!(violation <= kRayProjectionRange * s_.tol_infeas)) return std::nullopt;
   Certificate c;
   c.kind = Certificate::Kind::kDualInfeasible;
   c.X = X_;
   for (auto& b : c.X.blocks) b /= -r_.pobj;
   c.violation = apply_A(p_, c.X).norm();  // recomputed from the data
+  if (c.violation <= s_.tol_infeas) return c;
+  // Not yet a ray to tolerance, but close: remove A(X̂) by the least-squares correction
+  // X̃ = X̂ − A*(G⁻¹ A(X̂)) (the Gram matrix, as in polish) and accept X̃ / (−<C,X̃>) if it
+  // is still positive semidefinite (smallest eigenvalue ≥ 0) — often several iterations
+  // before X̂ itself is (infp1/infp2: the main iteration stalls first).
+  if (!gram_ok_) return std::nullopt;
+  Eigen::VectorXd d = apply_A(p_, c.X);
+  if (gram_dense_) {
+    gram_dense_->solve(d);
+  } else {
+    gram_solver_->solve(d);
+  }
+  const BlockMatrix corr = apply_At(p_, d);
+  for (std::size_t k = 0; k < p_.blocks.size(); ++k) c.X.blocks[k] -= corr.blocks[k];
+  const double cx = inner(p_.C, c.X, p_.blocks);
+  if (!(cx < 0)) return std::nullopt;
+  for (auto& b : c.X.blocks) b /= -cx;
+  if (!(min_eigenvalue(c.X, p_.blocks) >= 0)) return std::nullopt;
+  c.violation = apply_A(p_, c.X).norm();
   if (!(c.violation <= s_.tol_infeas)) return std::nullopt;
   return c;
 }
@@ -819,9 +841,11 @@ std::optional<Result> Ipm::check_termination(int k) {
   if (measure(r_) <= 1.0) return finish(Status::kOptimal, optimal_message());
   if (auto c = primal_infeasibility_certificate()) {
     Result res = finish(Status::kPrimalInfeasible,
-                        fmt::format("primal infeasible: y with bᵀy = 1 and λmax(A*(y)) = {:.2e} "
-                                    "(no feasible X with tr X < {:.2e})",
-                                    c->violation, 1 / std::max(c->violation, 1e-300)));
+                        c->violation > 0
+                            ? fmt::format("primal infeasible: y with bᵀy = 1 and λmax(A*(y)) = "
+                                          "{:.2e} (no feasible X with tr X < {:.2e})",
+                                          c->violation, 1 / c->violation)
+                            : std::string("primal infeasible: y with bᵀy = 1 and A*(y) ⪯ 0"));
     res.certificate = std::move(c);
     return res;
   }
