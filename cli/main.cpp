@@ -2,8 +2,10 @@
 #include <CLI/CLI.hpp>
 
 #include "commands/commands.hpp"
+#include "heap_pages.hpp"
 
 int main(int argc, char** argv) {
+  delaylmi::cli::prefer_huge_heap_pages();
   CLI::App app{
       "delaylmi: LMI/SDP stability analysis and controller design for time-delay robotic "
       "systems"};

@@ -2,6 +2,7 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "support/cli.hpp"
 
@@ -21,6 +22,24 @@ TEST_F(StartupCliTest, AnSdpSolveDoesNotLoadIpopt) {
       << trace;
   EXPECT_EQ(trace.find("libipopt"), std::string::npos) << trace;
   EXPECT_EQ(trace.find("libdmumps"), std::string::npos) << trace;
+}
+
+// The heap on huge pages (cli/heap_pages.cpp) is a memory policy only: the same problem gives
+// bit-identical results with it switched off.
+TEST_F(StartupCliTest, HugeHeapPagesDoNotChangeResults) {
+  const std::string file = std::string(DELAYLMI_TEST_DATA_DIR) + "/sdplib/theta1.dat-s";
+  auto solve = [&](const std::string& env) {
+    const std::string out = (dir_ / "out.json").string();
+    EXPECT_EQ(run("sdp solve --quiet '" + file + "' --json '" + out + "'", env), 0)
+        << read(dir_ / "stderr");
+    return nlohmann::json::parse(read(out));
+  };
+  const auto with = solve("");
+  const auto without = solve("DELAYLMI_NO_HUGE_PAGES=1");
+  for (const char* key : {"status", "iterations", "primal_objective", "dual_objective",
+                          "relative_gap", "primal_infeasibility", "dual_infeasibility"}) {
+    EXPECT_EQ(with.at(key), without.at(key)) << key;
+  }
 }
 
 }  // namespace
