@@ -987,8 +987,9 @@ Result Ipm::run(Clock::time_point t0) {
     double shift = 0;
     for (int attempt = 0; fr.status == FactorStatus::kNotPositiveDefinite && attempt < 3;
          ++attempt) {
-      // Near-singular M: add a documented diagonal shift, growing by 1e-14·10^(2·attempt)·max M_ii.
-      const double increment = 1e-14 * std::pow(100.0, attempt) * std::max(max_diagonal + shift, 1e-300);
+      // Near-singular M: a documented diagonal shift, grown by 1e-14·10^(2·attempt)·max M_ii.
+      const double increment =
+          1e-14 * std::pow(100.0, attempt) * std::max(max_diagonal + shift, 1e-300);
       shift += increment;
       ++info_.schur_shifts;
       if (shifted_before_) {
