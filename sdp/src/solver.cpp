@@ -980,10 +980,16 @@ Result Ipm::run(Clock::time_point t0) {
     auto tf = Clock::now();
     // In place (dense M: no m×m copy) until M first needs a shift; a failed in-place attempt
     // has overwritten M_, so that retry assembles M again, and from then on M is factored
-    // from a copy (a near-singular M tends to stay so: qap8/qap10 need 16 shifts).
-    const double max_diagonal = M_.max_diagonal();
-    FactorReport fr = shifted_before_ ? schur_solver_->factorize(M_)
-                                      : schur_solver_->factorize_in_place(M_);
+    // from a copy (a near-singular M tends to stay so: qap8/qap10 need 16 shifts). Only the
+    // destructive path reads max M_ii beforehand; otherwise M_ is intact when a shift is due.
+    const bool in_place =
+        !shifted_before_ && schur_solver_->storage() == SchurStorage::kDense;
+    double max_diagonal = in_place ? M_.max_diagonal() : 0.0;
+    FactorReport fr =
+        in_place ? schur_solver_->factorize_in_place(M_) : schur_solver_->factorize(M_);
+    if (fr.status == FactorStatus::kNotPositiveDefinite && !in_place) {
+      max_diagonal = M_.max_diagonal();
+    }
     double shift = 0;
     for (int attempt = 0; fr.status == FactorStatus::kNotPositiveDefinite && attempt < 3;
          ++attempt) {
@@ -992,17 +998,17 @@ Result Ipm::run(Clock::time_point t0) {
           1e-14 * std::pow(100.0, attempt) * std::max(max_diagonal + shift, 1e-300);
       shift += increment;
       ++info_.schur_shifts;
-      if (shifted_before_) {
-        M_.add_to_diagonal(increment);
-      } else {
-        shifted_before_ = true;
+      if (in_place && attempt == 0) {
         info_.factor_seconds += seconds_since(tf);
         const auto tr = Clock::now();
         assembler_.assemble(X_, W_, M_);
         M_.add_to_diagonal(shift);
         info_.schur_seconds += seconds_since(tr);
         tf = Clock::now();
+      } else {
+        M_.add_to_diagonal(increment);
       }
+      shifted_before_ = true;
       fr = schur_solver_->factorize(M_);
     }
     info_.factor_seconds += seconds_since(tf);
