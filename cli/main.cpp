@@ -1,4 +1,7 @@
 // delaylmi: command-line front end. Parses, loads, calls one library function, prints.
+#include <cstdio>
+#include <exception>
+
 #include <CLI/CLI.hpp>
 
 #include "commands/commands.hpp"
@@ -24,6 +27,12 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);  // prints help/version or the parse error
     return code == 0 ? 0 : delaylmi::cli::kExitInvalidInput;
+  } catch (const CLI::Error& e) {  // a command's error with its own exit code
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return e.get_exit_code() == 0 ? delaylmi::cli::kExitFailure : e.get_exit_code();
+  } catch (const std::exception& e) {  // last resort: a message, never an abort
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return delaylmi::cli::kExitFailure;
   }
   return 0;
 }

@@ -78,13 +78,21 @@ def read_reference(path: Path) -> dict[str, dict]:
     return ref
 
 
-def half_unit_last_digit(text: str) -> float:
-    """Half a unit in the last printed digit of a table value such as '5.66517e-01'."""
+def unit_last_digit(text: str) -> float:
+    """One unit in the last printed digit of a table value such as '5.66517e-01'. One unit,
+    not half: some table values are truncated, not rounded (gpp100: every solver gives
+    -44.943550 against the printed -4.49435e+01). The same rule as the tests
+    (tests/support/sdplib.hpp) and as peer_consensus.tsv's "agrees"."""
     t = text.strip().lower()
     mant, _, exp = t.partition("e")
     e = int(exp) if exp else 0
     decimals = len(mant.split(".")[1]) if "." in mant else 0
-    return 0.5 * 10.0 ** (e - decimals)
+    return 10.0 ** (e - decimals)
+
+
+# Documented errata of the SDPLIB table (tests/data/sdplib/README.md), the same as the tests':
+# maxG51's printed optimum is wrong; csdp, sdpa and dsdp5 agree on 4006.2555.
+REFERENCE_OVERRIDES = {"maxG51": "4.0062555e+03"}
 
 
 def discover(args) -> list[dict]:
@@ -169,9 +177,10 @@ def last_float(pattern: str, text: str):
 class Delaylmi:
     name = "delaylmi"
 
-    def __init__(self, binary: Path, threads: int):
+    def __init__(self, binary: Path, threads: int, direction: str = "hkm"):
         self.binary = binary
         self.threads = threads
+        self.direction = direction
         self.pass_threads = False
         self.version = ""
 
@@ -194,6 +203,8 @@ class Delaylmi:
                "--quiet"]
         if self.pass_threads:
             cmd += ["--threads", str(self.threads)]
+        if self.direction != "hkm":
+            cmd += ["--direction", self.direction]
         return cmd
 
     def parse(self, run: dict, work: Path) -> dict:
@@ -436,6 +447,7 @@ def environment(args, binary: Path, solvers: list, threads_env: dict) -> dict:
         if m:
             compiler = (sh([m.group(1), "--version"]).splitlines() or [m.group(1)])[0]
     env["delaylmi_binary"] = str(binary)
+    env["delaylmi_direction"] = args.direction
     env["build_type"] = build_type
     env["compiler"] = compiler
     cpu = "?"
@@ -485,11 +497,11 @@ def evaluate(res: dict, ref: dict | None) -> None:
         res["correct"] = res["status"] == expected
         return
     res["expected"] = OPTIMAL
-    txt = ref.get("optimal_obj", "").strip()
+    txt = REFERENCE_OVERRIDES.get(ref.get("name", ""), ref.get("optimal_obj", "")).strip()
     if not txt:
         return
     opt = float(txt)
-    tol = max(1e-6, half_unit_last_digit(txt) / abs(opt))
+    tol = max(1e-6, unit_last_digit(txt) / abs(opt))
     res["tolerance"] = tol
     obj = res.get("objective")
     if obj is not None and math.isfinite(obj):
@@ -661,6 +673,8 @@ def main() -> int:
                     help="small: m <= 200, >= 2 blocks, all blocks <= 50 (control-type)")
     ap.add_argument("--repeats", type=int, default=1, help="runs per (problem, solver); median time")
     ap.add_argument("--time-limit", type=float, default=300.0, help="wall seconds per process")
+    ap.add_argument("--direction", choices=["hkm", "nt"], default="hkm",
+                    help="delaylmi's search direction (sdp solve --direction)")
     ap.add_argument("--threads", type=int, default=1, help="OPENBLAS_NUM_THREADS/OMP_NUM_THREADS for all")
     ap.add_argument("--solvers", nargs="+", default=None,
                     help="subset of delaylmi csdp sdpa dsdp5 cvxopt (default: all but cvxopt)")
@@ -679,7 +693,7 @@ def main() -> int:
 
     binary = Path(args.delaylmi).resolve()
     wanted = args.solvers or (["delaylmi"] + PEERS + (["cvxopt"] if args.cvxopt else []))
-    all_solvers = {"delaylmi": Delaylmi(binary, args.threads), "csdp": Csdp(),
+    all_solvers = {"delaylmi": Delaylmi(binary, args.threads, args.direction), "csdp": Csdp(),
                    "sdpa": Sdpa(args.threads), "dsdp5": Dsdp(), "cvxopt": Cvxopt()}
     for w in wanted:
         if w not in all_solvers:

@@ -127,15 +127,4 @@ void print_gain(const GainReport& g, double target_ms) {
   }
 }
 
-void write_json(const std::string& path, const json& j, const std::string& error_name) {
-  if (path.empty()) return;
-  if (path == "-") {
-    std::cout << j.dump(2) << '\n';
-    return;
-  }
-  std::ofstream f(path);
-  if (!f) throw CLI::Error(error_name, "cannot write " + path, kExitFailure);
-  f << j.dump(2) << '\n';
-}
-
 }  // namespace delaylmi::cli

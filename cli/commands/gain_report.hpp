@@ -44,9 +44,6 @@ GainReport analyse(const std::string& label,
 
 nlohmann::json gain_json(const GainReport& g);
 
-/// `--json PATH` of the two-link-arm commands: nothing for an empty path, stdout for "-", else
-/// the file (CLI::Error with kExitFailure, named `error_name`, if it cannot be written).
-void write_json(const std::string& path, const nlohmann::json& j, const std::string& error_name);
 void print_gain(const GainReport& g, double target_ms);
 
 }  // namespace delaylmi::cli

@@ -25,6 +25,7 @@
 #include "analysis/receptance/loop_gain.hpp"
 #include "analysis/receptance/spectrum.hpp"
 #include "commands/commands.hpp"
+#include "commands/json_file.hpp"
 #include "lmi/solve.hpp"
 #include "commands/gain_report.hpp"
 #include "problems/flexarm/receptance_problem.hpp"
@@ -335,7 +336,7 @@ int run(const std::string& file, const std::string& json_path, const Overrides& 
            {"k_analysis", gain_json(gk)},
            {"checks", checks},
            {"delay_scale", delay_scale}};
-  write_json(json_path, out, "PlaceError");
+  write_json(json_path, out);
   return ok ? kExitOk : kExitFailure;
 }
 
@@ -354,7 +355,7 @@ void register_place(CLI::App& app) {
   cmd->add_option("FILE", opts->file, "TOML problem file (as for delaylmi receptance, plus an "
                                       "optional [placement] table; see README)")
       ->required();
-  cmd->add_option("--json", opts->json, "Write the results as JSON to this file ('-': stdout only)");
+  add_json_option(cmd, opts->json, "the results");
   cmd->add_option("--orders", opts->ov.orders, "Legendre orders N1,N2 or auto (placement.orders)");
   cmd->add_option("--max-iterations", opts->ov.max_iterations, "placement.max_iterations");
   cmd->add_option("--wall-seconds", opts->ov.wall_seconds, "placement.wall_seconds");

@@ -24,6 +24,7 @@
 #include "analysis/receptance/robust_design.hpp"
 #include "analysis/receptance/spectrum.hpp"
 #include "commands/commands.hpp"
+#include "commands/json_file.hpp"
 #include "commands/gain_report.hpp"
 #include "problems/flexarm/receptance_problem.hpp"
 
@@ -248,7 +249,7 @@ int run(const std::string& file,
     if (print) fmt::print("\n{}\n", note);
     out["plots"] = note;
   }
-  write_json(json_path, out, "ReceptanceError");
+  write_json(json_path, out);
   return exit_code;
 }
 
@@ -267,8 +268,7 @@ void register_receptance(CLI::App& app) {
   auto opts = std::make_shared<Options>();
   cmd->add_option("FILE", opts->file, "TOML problem file (see README: delaylmi receptance)")
       ->required();
-  cmd->add_option(
-      "--json", opts->json, "Write the results as JSON to this file ('-' for stdout only)");
+  add_json_option(cmd, opts->json, "the results");
   cmd->add_option(
       "--plots", opts->plots, "Write Nyquist and root-map SVGs (gnuplot) into this directory");
   cmd->add_option("--optimizer", opts->optimizer, "Override design.optimizer: ga, ipopt or nlopt");

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands/commands.hpp"
+#include "commands/json_file.hpp"
 #include "reproduce_rows.hpp"
 
 namespace delaylmi::cli {
@@ -56,7 +57,7 @@ void register_reproduce(CLI::App& app) {
     bool quick = false;
   };
   auto opts = std::make_shared<Options>();
-  cmd->add_option("--json", opts->json, "Write the table as JSON to this file");
+  add_json_option(cmd, opts->json, "the table");
   std::vector<std::string> groups;
   for (const auto& [name, produce] : producers()) groups.push_back(name);
   cmd->add_option("--only", opts->only, "Run only these groups (e.g. sdplib)")
@@ -89,9 +90,7 @@ void register_reproduce(CLI::App& app) {
                      {"seconds", r.seconds},
                      {"note", r.note}});
       }
-      std::ofstream out(opts->json);
-      if (!out) throw CLI::Error("ReproduceError", "cannot write " + opts->json, kExitFailure);
-      out << j.dump(2) << '\n';
+      write_json(opts->json, j);
     }
     if (failed > 0) {
       fmt::print("{} row(s) failed\n", failed);

@@ -9,6 +9,7 @@
 #include <sdp/solver.hpp>
 
 #include "commands/commands.hpp"
+#include "commands/json_file.hpp"
 
 namespace delaylmi::cli {
 namespace {
@@ -20,6 +21,7 @@ struct SolveOptions {
   double time_limit = 0;
   std::string json;
   std::string schur = "auto";
+  std::string direction = "hkm";
   int threads = 1;
   bool quiet = false;
 };
@@ -42,6 +44,7 @@ int run_solve(const SolveOptions& o) {
   settings.schur_solver = o.schur == "dense"     ? sdp::SchurSolverKind::kDense
                           : o.schur == "cholmod" ? sdp::SchurSolverKind::kCholmod
                                                  : sdp::SchurSolverKind::kAuto;
+  settings.direction = o.direction == "nt" ? sdp::Direction::kNt : sdp::Direction::kHkm;
   // The log is in the file's (SDPA) convention: SDPA-P objective cᵀx = −bᵀy, SDPA-D
   // objective <F0,Y> = −<C,X>; SDPA-P infeasibility = internal dual infeasibility.
   if (!o.quiet) {
@@ -89,6 +92,7 @@ int run_solve(const SolveOptions& o) {
         {"direction_seconds", result.info.direction_seconds},
         {"step_seconds", result.info.step_seconds},
         {"threads", o.threads},
+        {"direction", o.direction},
         {"schur_backend", result.info.schur_backend},
         {"schur_shifts", result.info.schur_shifts},
         {"message", result.info.message},
@@ -96,12 +100,7 @@ int run_solve(const SolveOptions& o) {
         {"convention", "SDPA: primal = min c'x s.t. sum x_i F_i - F_0 >= 0"},
     };
     if (result.certificate) j["certificate_violation"] = result.certificate->violation;
-    std::ofstream out(o.json);
-    if (!out) {
-      fmt::print(stderr, "error: cannot write {}\n", o.json);
-      return kExitFailure;
-    }
-    out << j.dump(2) << '\n';
+    write_json(o.json, j);
   }
   switch (result.status) {
     case sdp::Status::kOptimal:
@@ -128,9 +127,13 @@ void register_sdp(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   solve->add_option("--max-iter", o->max_iter, "Iteration limit")->check(CLI::PositiveNumber);
   solve->add_option("--time-limit", o->time_limit, "Wall-clock limit in seconds");
-  solve->add_option("--json", o->json, "Write the result as JSON to this file");
+  add_json_option(solve, o->json, "the result");
   solve->add_option("--schur", o->schur, "Schur backend: auto, dense, cholmod")
       ->check(CLI::IsMember({"auto", "dense", "cholmod"}));
+  solve->add_option("--direction", o->direction,
+                    "Search direction: hkm (default, as CSDP/SDPA) or nt (Nesterov-Todd, as "
+                    "SDPT3/SeDuMi)")
+      ->check(CLI::IsMember({"hkm", "nt"}));
   solve->add_option("--threads", o->threads, "BLAS threads (0: OPENBLAS_NUM_THREADS)")
       ->check(CLI::Range(0, 1024));
   solve->add_flag("--quiet", o->quiet, "No iteration log");

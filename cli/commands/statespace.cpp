@@ -30,6 +30,7 @@
 #include <analysis/statespace/transfer_function.hpp>
 
 #include "commands/commands.hpp"
+#include "commands/json_file.hpp"
 
 namespace delaylmi::cli {
 namespace {
@@ -435,18 +436,7 @@ int run(const Options& o) {
     fmt::print(stderr, "error: {}\n", e.what());
     return kExitFailure;
   }
-  if (!o.json.empty()) {
-    if (o.json == "-") {
-      fmt::print("{}\n", j.dump(2));
-    } else {
-      std::ofstream out(o.json);
-      if (!out) {
-        fmt::print(stderr, "error: cannot write {}\n", o.json);
-        return kExitFailure;
-      }
-      out << j.dump(2) << '\n';
-    }
-  }
+  write_json(o.json, j);
   return kExitOk;
 }
 
@@ -458,7 +448,7 @@ void register_statespace(CLI::App& app) {
                                  "[place], [lqr], [observer], [simulate])");
   auto opts = std::make_shared<Options>();
   cmd->add_option("file", opts->file, "Model file (.toml)")->required();
-  cmd->add_option("--json", opts->json, "Write the results as JSON to this file ('-' for stdout)");
+  add_json_option(cmd, opts->json, "the results");
   cmd->add_option(
       "--plot", opts->plot, "Plot the initial-condition response to this .svg or .png (gnuplot)");
   cmd->add_flag("--quiet", opts->quiet, "Print nothing but errors (and --json -)");

@@ -19,6 +19,7 @@
 #include <problems/teleoperation/teleoperation_problem.hpp>
 
 #include "commands/commands.hpp"
+#include "commands/json_file.hpp"
 
 namespace delaylmi::cli {
 namespace {
@@ -66,7 +67,7 @@ void add_common(CLI::App* cmd, Common& c) {
   cmd->add_flag("--no-margin-on-X", c.no_margin_on_X, "impose X1, X2 ⪰ 0 without the margin");
   cmd->add_option("--solver", c.solver, "delaylmi (default), csdp or sdpa")
       ->check(CLI::IsMember({"delaylmi", "csdp", "sdpa"}));
-  cmd->add_option("--json", c.json, "Write the results as JSON to this file ('-' for stdout)");
+  add_json_option(cmd, c.json, "the results");
   cmd->add_flag("--quiet", c.quiet, "Print nothing but errors (and --json -)");
 }
 
@@ -97,16 +98,6 @@ Loaded load(const Common& c) {
   return l;
 }
 
-void write_json(const std::string& path, const nlohmann::json& j) {
-  if (path.empty()) return;
-  if (path == "-") {
-    fmt::print("{}\n", j.dump(2));
-    return;
-  }
-  std::ofstream f(path);
-  if (!f) throw std::invalid_argument(fmt::format("--json {}: cannot open for writing", path));
-  f << j.dump(2) << "\n";
-}
 
 nlohmann::json opt(const std::optional<double>& v) {
   return v ? nlohmann::json(*v) : nlohmann::json(nullptr);

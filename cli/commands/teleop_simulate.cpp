@@ -16,6 +16,7 @@
 #include <problems/teleoperation/teleoperation_problem.hpp>
 
 #include "commands/commands.hpp"
+#include "commands/json_file.hpp"
 
 namespace delaylmi::cli {
 namespace {
@@ -148,18 +149,7 @@ int run_simulate(const SimulateOptions& o) {
     fmt::print(stderr, "error: {}\n", e.what());
     return kExitFailure;
   }
-  if (!o.json.empty()) {
-    if (o.json == "-") {
-      fmt::print("{}\n", j.dump(2));
-    } else {
-      std::ofstream out(o.json);
-      if (!out) {
-        fmt::print(stderr, "error: cannot write {}\n", o.json);
-        return kExitFailure;
-      }
-      out << j.dump(2) << '\n';
-    }
-  }
+  write_json(o.json, j);
   return kExitOk;
 }
 
@@ -178,7 +168,7 @@ void add_teleop_simulate(CLI::App& teleop) {
   cmd->add_option("--csv", opts->csv, "Write the time series as CSV to this file");
   cmd->add_option(
       "--plot", opts->plot, "Plot positions, error and forces to this .png or .svg (gnuplot)");
-  cmd->add_option("--json", opts->json, "Write the summary as JSON to this file ('-' for stdout)");
+  add_json_option(cmd, opts->json, "the summary");
   cmd->add_flag("--quiet", opts->quiet, "Print nothing but errors (and --json -)");
   cmd->callback([opts] {
     const int code = run_simulate(*opts);

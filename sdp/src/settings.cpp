@@ -33,6 +33,11 @@ void Settings::validate() const {
         "Settings::time_limit_seconds = {}: expected > 0 (infinity for no limit)",
         time_limit_seconds));
   }
+  if (direction != Direction::kHkm && direction != Direction::kNt) {
+    throw InvalidInput(fmt::format("Settings::direction = {}: expected Direction::kHkm or "
+                                   "Direction::kNt",
+                                   static_cast<int>(direction)));
+  }
   if (!(max_step_fraction > 0 && max_step_fraction < 1)) {
     throw InvalidInput(fmt::format(
         "Settings::max_step_fraction = {}: expected a value in (0, 1) (0.95 works well)",

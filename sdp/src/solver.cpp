@@ -8,6 +8,16 @@
 //   dZ   = Rd − A*(dy)
 //   dX   = σμ Z⁻¹ − X − sym(X dZ Z⁻¹) − sym(dXp dZp Z⁻¹).
 // Step lengths to the boundary: α = 1 / max(0, −λmin(L⁻¹ dX L⁻ᵀ)) with X = L Lᵀ.
+//
+// Option Direction::kNt: the Nesterov-Todd direction (Todd, Toh, Tütüncü 1998; as SDPT3 and
+// SeDuMi), with the scaling W = G Gᵀ, W Z W = X, computed per block from X = Lx Lxᵀ,
+// Z = Lz Lzᵀ and the eigendecomposition Lxᵀ Z Lx = Q D² Qᵀ: G = Lx Q D^(−1/2), so that
+// G⁻¹ X G⁻ᵀ = Gᵀ Z G = D. The same Newton system with X → W and Z⁻¹ → W in M and in the
+// dZ term, and the corrector term G K Gᵀ, K = L_D⁻¹(sym(G⁻¹ dXp G⁻ᵀ · Gᵀ dZp G)) with
+// L_D(U) = (DU + UD)/2:
+//   M dy = b − σμ A(Z⁻¹) + A(W Rd W) + A(G K Gᵀ),   M_ij = tr(A_i W A_j W)
+//   dX   = σμ Z⁻¹ − X − W dZ W − G K Gᵀ.
+// On diagonal (LP) blocks W = (x/z)^(1/2) and both directions coincide.
 #include <sdp/solver.hpp>
 
 #include <Eigen/Cholesky>
@@ -48,7 +58,7 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-struct Direction {
+struct NewtonDirection {
   BlockMatrix dX;
   BlockMatrix dZ;
   Eigen::VectorXd dy;
@@ -207,9 +217,20 @@ class Ipm {
   /// Tries the polished point (exact primal and dual feasibility restored); true if optimal.
   bool polish();
   bool factor_cones();  // Cholesky of X and Z, W = Z⁻¹; false if an iterate left the cone
-  void direction(double target, const Direction* predictor, Direction& d);
+  /// The NT scaling of symmetric block k from chol_X_[k], chol_Z_[k] (see the file comment);
+  /// false unless every computed eigenvalue of Lxᵀ Z Lx is positive and finite (an iterate at
+  /// the boundary of the cone to rounding).
+  bool nt_scaling(std::size_t k);
+  /// The two matrices of the scaling: M_ij = tr(A_i L A_j R), dX ∋ −sym(L dZ R). HKM: L = X,
+  /// R = Z⁻¹; NT: L = R = W.
+  [[nodiscard]] const BlockMatrix& scale_left() const { return nt_ ? nt_W_ : X_; }
+  [[nodiscard]] const BlockMatrix& scale_right() const { return nt_ ? nt_W_ : W_; }
+  /// out := the corrector's second-order term of block k: sym(dXp dZp Z⁻¹) (HKM) or G K Gᵀ (NT).
+  void second_order_term(std::size_t k, const NewtonDirection& pred, Eigen::MatrixXd& out);
+  void direction(double target, const NewtonDirection* predictor, NewtonDirection& d);
   [[nodiscard]] double max_step(const BlockMatrix& dV, bool primal) const;
-  /// M·v through the operators, A(X A*(v) Z⁻¹), without the assembled M.
+  /// M·v through the operators, A(L A*(v) R) with L, R of scale_left/right (HKM: X, Z⁻¹),
+  /// without the assembled M.
   [[nodiscard]] Eigen::VectorXd schur_operator(const Eigen::VectorXd& v) const;
   /// Chooses, per symmetric block, the sparse path of schur_operator: when the union of the
   /// A_i's entries has at most n²/16 entries (mcp: the diagonal; the dense products cost 2n³).
@@ -250,10 +271,16 @@ class Ipm {
   BlockMatrix X_, Z_;
   Eigen::VectorXd y_;
   BlockMatrix W_;                                        // Z⁻¹
+  bool nt_ = false;                                      // Direction::kNt
+  BlockMatrix nt_W_;                                     // NT scaling W (W Z W = X)
+  std::vector<Eigen::MatrixXd> nt_G_, nt_Ginv_;          // W = G Gᵀ and G⁻¹, per block
+  std::vector<Eigen::VectorXd> nt_d_;                    // G⁻¹ X G⁻ᵀ = Gᵀ Z G = diag(d)
+  std::vector<Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>> nt_eig_;
+  std::vector<Eigen::MatrixXd> nt_ws1_, nt_ws2_;         // workspaces of the NT products
   std::vector<Eigen::LLT<Eigen::MatrixXd>> chol_X_, chol_Z_;
   Residuals r_;
   Eigen::VectorXd AW_;       // A(Z⁻¹)
-  Eigen::VectorXd AXRdW_;    // A(X Rd Z⁻¹)
+  Eigen::VectorXd AXRdW_;    // A(X Rd Z⁻¹) (HKM) or A(W Rd W) (NT)
   Info info_;
   int iterations_ = 0;
   double last_ap_ = 0, last_ad_ = 0;
@@ -442,6 +469,7 @@ bool Ipm::factor_cones() {
     if (is_diag(k)) {
       if (!(X_.blocks[k].minCoeff() > 0) || !(Z_.blocks[k].minCoeff() > 0)) return false;
       W_.blocks[k] = Z_.blocks[k].cwiseInverse();
+      if (nt_) nt_W_.blocks[k] = X_.blocks[k].cwiseProduct(W_.blocks[k]).cwiseSqrt();
       continue;
     }
     chol_X_[k].compute(X_.blocks[k]);
@@ -450,22 +478,84 @@ bool Ipm::factor_cones() {
     W_.blocks[k].setIdentity();
     chol_Z_[k].solveInPlace(W_.blocks[k]);
     W_.blocks[k] = sym(W_.blocks[k]);
+    if (nt_ && !nt_scaling(k)) return false;
   }
   return true;
 }
 
-void Ipm::direction(double target, const Direction* pred, Direction& d) {
+bool Ipm::nt_scaling(std::size_t k) {
+  Eigen::MatrixXd& Lx = nt_ws1_[k];
+  Eigen::MatrixXd& B = nt_ws2_[k];
+  Lx = chol_X_[k].matrixL();
+  B.noalias() = chol_Z_[k].matrixU() * Lx;  // Lzᵀ Lx
+  Eigen::MatrixXd& T = nt_G_[k];            // Lxᵀ Z Lx = Bᵀ B, exactly symmetric
+  T.setZero(B.cols(), B.cols());
+  T.selfadjointView<Eigen::Lower>().rankUpdate(B.transpose());
+  auto& eig = nt_eig_[k];
+  eig.compute(T.selfadjointView<Eigen::Lower>());
+  if (eig.info() != Eigen::Success) return false;
+  const Eigen::VectorXd& lambda = eig.eigenvalues();
+  if (!(lambda.minCoeff() > 0) || !std::isfinite(lambda.maxCoeff())) return false;
+  Eigen::VectorXd& d = nt_d_[k];
+  d = lambda.cwiseSqrt();
+  const Eigen::VectorXd root_d = d.cwiseSqrt();
+  const Eigen::MatrixXd& Q = eig.eigenvectors();
+  Eigen::MatrixXd& G = nt_G_[k];
+  G.noalias() = chol_X_[k].matrixL() * Q;
+  G = G * root_d.cwiseInverse().asDiagonal();  // G = Lx Q D^(−1/2)
+  B = Q;
+  chol_X_[k].matrixU().solveInPlace(B);       // Lx⁻ᵀ Q
+  nt_Ginv_[k].noalias() = root_d.asDiagonal() * B.transpose();  // G⁻¹ = D^(1/2) Qᵀ Lx⁻¹
+  Eigen::MatrixXd& W = nt_W_.blocks[k];
+  W.setZero(G.rows(), G.rows());
+  W.selfadjointView<Eigen::Lower>().rankUpdate(G);  // W = G Gᵀ
+  W.triangularView<Eigen::StrictlyUpper>() = W.transpose();
+  return W.allFinite() && nt_Ginv_[k].allFinite();
+}
+
+void Ipm::second_order_term(std::size_t k, const NewtonDirection& pred, Eigen::MatrixXd& out) {
+  const auto& dX = pred.dX.blocks[k];
+  const auto& dZ = pred.dZ.blocks[k];
+  if (!nt_) {
+    sym_product(dX, dZ, W_.blocks[k], ws_TW_[k], ws_XTW_[k], out);
+    return;
+  }
+  const auto& G = nt_G_[k];
+  const auto& Gi = nt_Ginv_[k];
+  const auto& d = nt_d_[k];
+  Eigen::MatrixXd& A = nt_ws1_[k];
+  Eigen::MatrixXd& B = nt_ws2_[k];
+  Eigen::MatrixXd& Xs = ws_TW_[k];
+  Eigen::MatrixXd& Zs = ws_XTW_[k];
+  A.noalias() = Gi * dX;
+  Xs.noalias() = A * Gi.transpose();  // G⁻¹ dXp G⁻ᵀ
+  A.noalias() = G.transpose() * dZ;
+  Zs.noalias() = A * G;               // Gᵀ dZp G
+  B.noalias() = Xs * Zs;
+  const Index n = B.rows();
+  for (Index j = 0; j < n; ++j) {     // K = L_D⁻¹(sym(B)), K_ij = (B_ij + B_ji)/(d_i + d_j)
+    for (Index i = j; i < n; ++i) {
+      const double v = (B(i, j) + B(j, i)) / (d[i] + d[j]);
+      Xs(i, j) = v;
+      Xs(j, i) = v;
+    }
+  }
+  A.noalias() = G * Xs;
+  B.noalias() = A * G.transpose();    // G K Gᵀ
+  out = sym(B);
+}
+
+void Ipm::direction(double target, const NewtonDirection* pred, NewtonDirection& d) {
   // Right-hand side of M dy = b − target·A(W) + A(X Rd W) + A(dXp dZp W).
   Eigen::VectorXd rhs = p_.b - target * AW_ + AXRdW_;
-  BlockMatrix& second = ws_second_;  // sym(dXp dZp W), corrector only
+  BlockMatrix& second = ws_second_;  // sym(dXp dZp W) or G K Gᵀ, corrector only
   if (pred != nullptr) {
     for (std::size_t k = 0; k < p_.blocks.size(); ++k) {
       if (is_diag(k)) {
         second.blocks[k] = pred->dX.blocks[k].cwiseProduct(pred->dZ.blocks[k])
                                .cwiseProduct(W_.blocks[k]);
       } else {
-        sym_product(pred->dX.blocks[k], pred->dZ.blocks[k], W_.blocks[k], ws_TW_[k], ws_XTW_[k],
-                    second.blocks[k]);
+        second_order_term(k, *pred, second.blocks[k]);
       }
     }
     rhs += apply_A(p_, second);
@@ -477,14 +567,18 @@ void Ipm::direction(double target, const Direction* pred, Direction& d) {
   apply_At_into(p_, d.dy, Atdy);
   d.dZ = r_.Rd;
   if (d.dX.blocks.size() != p_.blocks.size()) d.dX = zeros(p_.blocks);
+  const BlockMatrix& left = scale_left();
+  const BlockMatrix& right = scale_right();
   for (std::size_t k = 0; k < p_.blocks.size(); ++k) {
     d.dZ.blocks[k] -= Atdy.blocks[k];
     const auto& X = X_.blocks[k];
     const auto& W = W_.blocks[k];
+    const auto& L = left.blocks[k];
+    const auto& R = right.blocks[k];
     if (is_diag(k)) {
-      d.dX.blocks[k] = target * W - X - X.cwiseProduct(d.dZ.blocks[k]).cwiseProduct(W);
+      d.dX.blocks[k] = target * W - X - L.cwiseProduct(d.dZ.blocks[k]).cwiseProduct(R);
     } else {
-      sym_product(X, d.dZ.blocks[k], W, ws_TW_[k], ws_XTW_[k], ws_sym_[k]);
+      sym_product(L, d.dZ.blocks[k], R, ws_TW_[k], ws_XTW_[k], ws_sym_[k]);
       d.dX.blocks[k] = target * W - X - ws_sym_[k];
     }
     if (pred != nullptr) d.dX.blocks[k] -= second.blocks[k];
@@ -530,15 +624,18 @@ void Ipm::setup_operator_patterns() {
 Eigen::VectorXd Ipm::schur_operator(const Eigen::VectorXd& v) const {
   BlockMatrix& T = ws_At_;
   apply_At_into(p_, v, T);
+  const BlockMatrix& left = scale_left();
+  const BlockMatrix& right = scale_right();
   for (std::size_t k = 0; k < p_.blocks.size(); ++k) {
+    const auto& L = left.blocks[k];
+    const auto& R = right.blocks[k];
     if (is_diag(k)) {
-      T.blocks[k] = X_.blocks[k].cwiseProduct(T.blocks[k]).cwiseProduct(W_.blocks[k]);
+      T.blocks[k] = L.cwiseProduct(T.blocks[k]).cwiseProduct(R);
     } else if (op_pattern_[k].sparse) {
-      sparse_sym_product(X_.blocks[k], T.blocks[k], W_.blocks[k], op_pattern_[k], ws_TW_[k],
-                         ws_sym_[k]);
+      sparse_sym_product(L, T.blocks[k], R, op_pattern_[k], ws_TW_[k], ws_sym_[k]);
       T.blocks[k].swap(ws_sym_[k]);
     } else {
-      sym_product(X_.blocks[k], T.blocks[k], W_.blocks[k], ws_TW_[k], ws_XTW_[k], ws_sym_[k]);
+      sym_product(L, T.blocks[k], R, ws_TW_[k], ws_XTW_[k], ws_sym_[k]);
       T.blocks[k].swap(ws_sym_[k]);
     }
   }
@@ -924,9 +1021,19 @@ Result Ipm::run(Clock::time_point t0) {
   ws_sym_.resize(p_.blocks.size());
   setup_operator_patterns();
   W_ = zeros(p_.blocks);
+  nt_ = s_.direction == sdp::Direction::kNt;
+  if (nt_) {
+    nt_W_ = zeros(p_.blocks);
+    nt_G_.resize(p_.blocks.size());
+    nt_Ginv_.resize(p_.blocks.size());
+    nt_d_.resize(p_.blocks.size());
+    nt_eig_.resize(p_.blocks.size());
+    nt_ws1_.resize(p_.blocks.size());
+    nt_ws2_.resize(p_.blocks.size());
+  }
   initial_point();
 
-  Direction pred, corr;
+  NewtonDirection pred, corr;
   double best_merit = kInf;
   double best_feas = kInf;
   double progress_mu = kInf;
@@ -975,7 +1082,7 @@ Result Ipm::run(Clock::time_point t0) {
                     "iterate left the cone (Cholesky of X or Z failed)");
     }
     const auto ts = Clock::now();
-    assembler_.assemble(X_, W_, M_);
+    assembler_.assemble(scale_left(), scale_right(), M_);
     info_.schur_seconds += seconds_since(ts);
     auto tf = Clock::now();
     // In place (dense M: no m×m copy) until M first needs a shift; a failed in-place attempt
@@ -1001,7 +1108,7 @@ Result Ipm::run(Clock::time_point t0) {
       if (in_place && attempt == 0) {
         info_.factor_seconds += seconds_since(tf);
         const auto tr = Clock::now();
-        assembler_.assemble(X_, W_, M_);
+        assembler_.assemble(scale_left(), scale_right(), M_);
         M_.add_to_diagonal(shift);
         info_.schur_seconds += seconds_since(tr);
         tf = Clock::now();
@@ -1019,11 +1126,14 @@ Result Ipm::run(Clock::time_point t0) {
     }
     // Per-iteration constants of the right-hand side.
     BlockMatrix& XRdW = ws_At_;
+    const BlockMatrix& left = scale_left();
+    const BlockMatrix& right = scale_right();
     for (std::size_t b = 0; b < p_.blocks.size(); ++b) {
       if (is_diag(b)) {
-        XRdW.blocks[b] = X_.blocks[b].cwiseProduct(r_.Rd.blocks[b]).cwiseProduct(W_.blocks[b]);
+        XRdW.blocks[b] =
+            left.blocks[b].cwiseProduct(r_.Rd.blocks[b]).cwiseProduct(right.blocks[b]);
       } else {
-        sym_product(X_.blocks[b], r_.Rd.blocks[b], W_.blocks[b], ws_TW_[b], ws_XTW_[b],
+        sym_product(left.blocks[b], r_.Rd.blocks[b], right.blocks[b], ws_TW_[b], ws_XTW_[b],
                     XRdW.blocks[b]);
       }
     }

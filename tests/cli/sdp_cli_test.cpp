@@ -48,6 +48,25 @@ TEST(SdpCliTest, SolvesAndWritesTheDocumentedJsonKeys) {
   EXPECT_NEAR(j["dual_objective"].get<double>(), 23.0, 23.0 * 1e-7);
 }
 
+TEST(SdpCliTest, DirectionOptionSelectsTheNewtonDirection) {
+  const auto hkm = scratch("theta1_hkm.json");
+  const auto nt = scratch("theta1_nt.json");
+  ASSERT_EQ(run("sdp solve " + data("theta1.dat-s").string() + " --quiet --json " + hkm.string()),
+            0);
+  ASSERT_EQ(run("sdp solve " + data("theta1.dat-s").string() + " --quiet --direction nt --json " +
+                nt.string()),
+            0);
+  const auto jh = read_json(hkm);
+  const auto jn = read_json(nt);
+  EXPECT_EQ(jh["direction"], "hkm");
+  EXPECT_EQ(jn["direction"], "nt");
+  EXPECT_EQ(jn["status"], "optimal");
+  EXPECT_NEAR(jn["primal_objective"].get<double>(), 23.0, 23.0 * 1e-7);
+  // A different direction gives different iterates (the option is not ignored).
+  EXPECT_NE(jn["primal_objective"].get<double>(), jh["primal_objective"].get<double>());
+  EXPECT_EQ(run("sdp solve " + data("theta1.dat-s").string() + " --direction xy"), 2);
+}
+
 TEST(SdpCliTest, CertifiedInfeasibleIsSuccessInTheFileConvention) {
   const auto out = scratch("infp1.json");
   ASSERT_EQ(run("sdp solve " + data("infp1.dat-s").string() + " --quiet --json " + out.string()),

@@ -26,5 +26,21 @@ INSTANTIATE_TEST_SUITE_P(
       return s;
     });
 
+// The NT direction (Settings::direction = kNt) on a cross-section: every family whose
+// problems it solves, both infeasible kinds, and a hard one (hinf4: honest, never falsely
+// optimal). Over all 38 files NT gets the same verdicts as HKM except arch8 (see
+// benchmarks/SDP_RESULTS.md, session 7).
+class SdplibNtTest : public testing::TestWithParam<std::string> {};
+
+TEST_P(SdplibNtTest, SolvedToKnownOptimumOrCertifiedInfeasible) {
+  sdp::Settings nt;
+  nt.direction = sdp::Direction::kNt;
+  test::sdplib::check_problem(GetParam(), nt);
+}
+
+INSTANTIATE_TEST_SUITE_P(Subset, SdplibNtTest,
+                         testing::Values("control1", "control2", "hinf4", "infd1", "infp1",
+                                         "mcp100", "qap5", "theta1", "truss1", "truss4"));
+
 }  // namespace
 }  // namespace delaylmi

@@ -53,17 +53,17 @@ struct PlantedCase {
 
 class PlantedTest : public testing::TestWithParam<PlantedCase> {};
 
-TEST_P(PlantedTest, PlantedOptimumIsRecovered) {
+void expect_planted_optima_recovered(const PlantedCase& param, const sdp::Settings& settings) {
   // The sparse shape with many small blocks draws zero and linearly dependent constraints
   // (removed by the presolve). On it, seed 13 stalls at a dual infeasibility of 1.5e-7 in the
   // Eigen-only -O2 sanitizer build (optimal with OpenBLAS at -O3): a known weakness, see the
   // issue-2 note. There at most one seed may end `numerical_problems`, never a false verdict.
-  const bool lenient = std::string(GetParam().name) == "sparse_many_blocks";
+  const bool lenient = std::string(param.name) == "sparse_many_blocks";
   int not_optimal = 0;
   for (const std::uint64_t seed : kSeeds) {
-    SCOPED_TRACE(testing::Message() << GetParam().name << " seed " << seed);
-    const auto planted = test::random_sdp::planted_optimum(GetParam().spec, seed);
-    const sdp::Result r = sdp::solve(planted.problem);
+    SCOPED_TRACE(testing::Message() << param.name << " seed " << seed);
+    const auto planted = test::random_sdp::planted_optimum(param.spec, seed);
+    const sdp::Result r = sdp::solve(planted.problem, settings);
     if (lenient && r.status == sdp::Status::kNumericalProblems) {
       ++not_optimal;
       EXPECT_FALSE(r.solution.has_value());
@@ -73,6 +73,16 @@ TEST_P(PlantedTest, PlantedOptimumIsRecovered) {
     expect_certified_optimum(planted, r);
   }
   EXPECT_LE(not_optimal, 1);
+}
+
+TEST_P(PlantedTest, PlantedOptimumIsRecovered) {
+  expect_planted_optima_recovered(GetParam(), sdp::Settings{});
+}
+
+TEST_P(PlantedTest, PlantedOptimumIsRecoveredWithTheNtDirection) {
+  sdp::Settings nt;
+  nt.direction = sdp::Direction::kNt;
+  expect_planted_optima_recovered(GetParam(), nt);
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -127,6 +137,44 @@ TEST(SolverTest, DenseAndCholmodBackendsAgree) {
   EXPECT_THAT(rc.info.schur_backend, testing::HasSubstr("cholmod"));
   EXPECT_THAT(rd.info.schur_backend, testing::HasSubstr("dense"));
   EXPECT_LE(rel_error(rd.info.primal_objective, rc.info.primal_objective), 1e-8);
+}
+
+TEST(SolverTest, NtAndHkmDirectionsReachTheSameOptimum) {
+  // Two different Newton directions, two different sequences of iterates: the same optimum
+  // (to the tolerance), each certified from the data, and an NT run that really differs.
+  const auto planted = test::random_sdp::planted_optimum(Spec{{9, 5, 3, -6}, 25, 0.6}, 17);
+  sdp::Settings hkm, nt;
+  nt.direction = sdp::Direction::kNt;
+  int nt_log_lines = 0;
+  nt.on_iteration = [&](const sdp::IterationRecord&) { ++nt_log_lines; };
+  const auto rh = sdp::solve(planted.problem, hkm);
+  const auto rn = sdp::solve(planted.problem, nt);
+  expect_certified_optimum(planted, rh);
+  expect_certified_optimum(planted, rn);
+  EXPECT_EQ(nt_log_lines, rn.info.iterations + 1);
+  EXPECT_LE(rel_error(rn.info.primal_objective, rh.info.primal_objective), 2e-8);
+  EXPECT_NE(rn.info.primal_objective, rh.info.primal_objective);  // not the same iterates
+}
+
+TEST(SolverTest, NtDirectionCertifiesInfeasibility) {
+  sdp::Settings nt;
+  nt.direction = sdp::Direction::kNt;
+  for (const std::uint64_t seed : {1, 2, 3}) {
+    SCOPED_TRACE(testing::Message() << "seed " << seed);
+    const auto pi = test::random_sdp::planted_primal_infeasible(Spec{{5, -3}, 4, 1.0}, seed);
+    const auto ri = sdp::solve(pi, nt);
+    ASSERT_EQ(ri.status, sdp::Status::kPrimalInfeasible) << ri.info.message;
+    const auto ci = test::certify::primal_infeasibility(pi, ri.certificate->y);
+    EXPECT_NEAR(ci.b_dot_y, 1.0, 1e-10);
+    EXPECT_LE(ci.lambda_max, 1e-8);
+    const auto pd = test::random_sdp::planted_dual_infeasible(Spec{{5, -3}, 4, 1.0}, seed);
+    const auto rd = sdp::solve(pd, nt);
+    ASSERT_EQ(rd.status, sdp::Status::kDualInfeasible) << rd.info.message;
+    const auto cd = test::certify::dual_infeasibility(pd, rd.certificate->X);
+    EXPECT_NEAR(cd.c_dot_x, -1.0, 1e-10);
+    EXPECT_LE(cd.norm_AX, 1e-8);
+    EXPECT_GE(cd.min_eig_X, 0.0);
+  }
 }
 
 TEST(SolverTest, PrimalInfeasibleHasAFarkasCertificate) {
@@ -190,6 +238,12 @@ TEST(SolverTest, InvalidInputIsReportedNotThrown) {
   r = sdp::solve(planted.problem, s);
   EXPECT_EQ(r.status, sdp::Status::kInvalidInput);
   EXPECT_THAT(r.info.message, testing::HasSubstr("tol_gap_rel"));
+
+  sdp::Settings bad_direction;
+  bad_direction.direction = static_cast<sdp::Direction>(7);
+  r = sdp::solve(planted.problem, bad_direction);
+  EXPECT_EQ(r.status, sdp::Status::kInvalidInput);
+  EXPECT_THAT(r.info.message, testing::HasSubstr("direction"));
 }
 
 TEST(SolverTest, IterationLimitIsNotOptimal) {

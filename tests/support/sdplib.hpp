@@ -78,12 +78,12 @@ inline const std::set<std::string>& known_hard() {
   return h;
 }
 
-inline void check_problem(const std::string& name) {
+inline void check_problem(const std::string& name, const sdp::Settings& settings = {}) {
   const auto known = table();
   ASSERT_TRUE(known.count(name)) << name << " missing from optimal.tsv";
   const Known& k = known.at(name);
   const sdp::Problem p = sdp::read_sdpa(file(name));
-  const sdp::Result r = sdp::solve(p);
+  const sdp::Result r = sdp::solve(p, settings);
   const sdp::SdpaReport rep = sdp::to_sdpa_convention(r);
   SCOPED_TRACE(name + ": " + r.info.message);
   if (k.infeasible != "no") {

@@ -15,7 +15,9 @@ enum class SchurSolverKind {
 };
 
 enum class Direction {
-  kHkm,  // Helmberg-Kojima-Monteiro (H..K..M) direction
+  kHkm,  // Helmberg-Kojima-Monteiro (H..K..M) direction (CSDP, SDPA); the default
+  kNt,   // Nesterov-Todd direction (SDPT3, SeDuMi): symmetric scaling W Z W = X; costs an
+         // eigendecomposition and a few more products per block and iteration
 };
 
 /// Solver settings. Every tolerance is relative and defined in result.hpp (Info).
