@@ -546,7 +546,8 @@ void Ipm::second_order_term(std::size_t k, const NewtonDirection& pred, Eigen::M
 }
 
 void Ipm::direction(double target, const NewtonDirection* pred, NewtonDirection& d) {
-  // Right-hand side of M dy = b − target·A(W) + A(X Rd W) + A(dXp dZp W).
+  // Right-hand side of M dy = b − target·A(W) + A(X Rd W) + A(dXp dZp W) with W = Z⁻¹ (HKM;
+  // NT: A(W Rd W) and A(G K Gᵀ) with the NT scaling W, see the file comment).
   Eigen::VectorXd rhs = p_.b - target * AW_ + AXRdW_;
   BlockMatrix& second = ws_second_;  // sym(dXp dZp W) or G K Gᵀ, corrector only
   if (pred != nullptr) {
@@ -1078,8 +1079,9 @@ Result Ipm::run(Clock::time_point t0) {
     info_.cone_seconds += seconds_since(tc);
     if (!in_cone) {
       record(k, 0, 0, 0);
-      return finish_best(k,
-                    "iterate left the cone (Cholesky of X or Z failed)");
+      return finish_best(k, nt_ ? "iterate left the cone (Cholesky of X or Z, or the NT "
+                                  "scaling, failed)"
+                                : "iterate left the cone (Cholesky of X or Z failed)");
     }
     const auto ts = Clock::now();
     assembler_.assemble(scale_left(), scale_right(), M_);
