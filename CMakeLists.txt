@@ -65,6 +65,20 @@ if(DELAYLMI_STATIC_DEPS)
       ${BLAS_LIBRARIES})
     string(APPEND CMAKE_EXE_LINKER_FLAGS " -no-pie")
     message(STATUS "delaylmi: OpenBLAS and SuiteSparse linked statically (${OPENBLAS_STATIC_LIBRARY})")
+    # Outside the sanitizer build, also GCC's OpenMP runtime, zlib and (for the `delaylmi`
+    # executable only: cli/CMakeLists.txt) libstdc++ and libgcc; with {fmt} and toml++ compiled
+    # in (external/), the run-time linker then loads only C libraries. Not in the sanitizer build:
+    # a static libstdc++ would hide operator new/delete from AddressSanitizer's interposition.
+    if(NOT DELAYLMI_SANITIZE)
+      execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libgomp.a
+        OUTPUT_VARIABLE gomp_static OUTPUT_STRIP_TRAILING_WHITESPACE)
+      if(IS_ABSOLUTE "${gomp_static}" AND EXISTS "${gomp_static}")
+        list(TRANSFORM CHOLMOD_STATIC_LIBRARIES REPLACE "^${GOMP_LIBRARY}$" "${gomp_static}")
+      endif()
+      set(ZLIB_USE_STATIC_LIBS ON)
+      set(DELAYLMI_STATIC_RUNTIME ON)
+      message(STATUS "delaylmi: libstdc++, libgcc, libgomp (${gomp_static}) and zlib linked statically")
+    endif()
   else()
     message(STATUS "delaylmi: static OpenBLAS/SuiteSparse not found (${suitesparse_missing}"
       " openblas=${OPENBLAS_STATIC_LIBRARY} gfortran=${GFORTRAN_LIBRARY} gomp=${GOMP_LIBRARY}"
@@ -80,6 +94,8 @@ find_package(tomlplusplus REQUIRED)
 find_package(NLopt REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+
+add_subdirectory(external)
 
 add_subdirectory(sdp)
 add_subdirectory(lmi)

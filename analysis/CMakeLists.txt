@@ -5,7 +5,7 @@ file(GLOB analysis_include_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR
 if(analysis_sources)
   add_library(analysis STATIC ${analysis_sources})
   target_include_directories(analysis PUBLIC ${analysis_include_dirs})
-  target_link_libraries(analysis PUBLIC Eigen3::Eigen PRIVATE fmt::fmt NLopt::nlopt delaylmi_warnings)
+  target_link_libraries(analysis PUBLIC Eigen3::Eigen PRIVATE delaylmi::fmt NLopt::nlopt delaylmi_warnings)
   # Ipopt is not linked: analysis/nlp/src/ipopt_solver.cpp loads its C interface with dlopen when
   # it is first used (why: see that file). Its headers give the types; the library found here is
   # the first one tried at run time.

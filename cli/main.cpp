@@ -4,10 +4,12 @@
 
 #include <CLI/CLI.hpp>
 
+#include "blas_threads.hpp"
 #include "commands/commands.hpp"
 #include "heap_pages.hpp"
 
 int main(int argc, char** argv) {
+  delaylmi::cli::restore_blas_environment();
   delaylmi::cli::prefer_huge_heap_pages();
   CLI::App app{
       "delaylmi: LMI/SDP stability analysis and controller design for time-delay robotic "

@@ -4,7 +4,7 @@ file(GLOB problems_include_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR
 if(problems_sources)
   add_library(problems STATIC ${problems_sources})
   target_include_directories(problems PUBLIC ${problems_include_dirs})
-  target_link_libraries(problems PUBLIC analysis Eigen3::Eigen PRIVATE fmt::fmt tomlplusplus::tomlplusplus delaylmi_warnings)
+  target_link_libraries(problems PUBLIC analysis Eigen3::Eigen PRIVATE delaylmi::fmt delaylmi::toml delaylmi_warnings)
   target_compile_definitions(problems PRIVATE DELAYLMI_PROBLEMS_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 else()
   add_library(problems INTERFACE)

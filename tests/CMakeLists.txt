@@ -9,7 +9,7 @@ function(delaylmi_layer_tests layer label)
   add_executable(${layer}_tests ${sources})
   target_include_directories(${layer}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${layer}_tests PRIVATE ${ARGN} GTest::gtest GTest::gtest_main GTest::gmock
-    fmt::fmt delaylmi_warnings)
+    delaylmi::fmt delaylmi_warnings)
   target_compile_definitions(${layer}_tests PRIVATE
     DELAYLMI_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
     DELAYLMI_CLI_PATH="$<TARGET_FILE:delaylmi>")

@@ -8,6 +8,7 @@
 #include <sdp/sdpa_io.hpp>
 #include <sdp/solver.hpp>
 
+#include "blas_threads.hpp"
 #include "commands/commands.hpp"
 #include "commands/json_file.hpp"
 
@@ -40,7 +41,7 @@ int run_solve(const SolveOptions& o) {
   settings.tol_infeas = o.tol;
   settings.max_iterations = o.max_iter;
   if (o.time_limit > 0) settings.time_limit_seconds = o.time_limit;
-  settings.threads = o.threads;
+  settings.threads = blas_threads_for(o.threads);
   settings.schur_solver = o.schur == "dense"     ? sdp::SchurSolverKind::kDense
                           : o.schur == "cholmod" ? sdp::SchurSolverKind::kCholmod
                                                  : sdp::SchurSolverKind::kAuto;
@@ -92,6 +93,7 @@ int run_solve(const SolveOptions& o) {
         {"direction_seconds", result.info.direction_seconds},
         {"step_seconds", result.info.step_seconds},
         {"threads", o.threads},
+        {"process_threads", process_threads()},
         {"direction", o.direction},
         {"schur_backend", result.info.schur_backend},
         {"schur_shifts", result.info.schur_shifts},
@@ -134,7 +136,8 @@ void register_sdp(CLI::App& app) {
                     "Search direction: hkm (default, as CSDP/SDPA) or nt (Nesterov-Todd, as "
                     "SDPT3/SeDuMi)")
       ->check(CLI::IsMember({"hkm", "nt"}));
-  solve->add_option("--threads", o->threads, "BLAS threads (0: OPENBLAS_NUM_THREADS)")
+  solve->add_option("--threads", o->threads,
+                    "BLAS threads (0: OPENBLAS_NUM_THREADS, else one per CPU)")
       ->check(CLI::Range(0, 1024));
   solve->add_flag("--quiet", o->quiet, "No iteration log");
   solve->callback([o] {

@@ -1,4 +1,5 @@
 // Start-up of the `delaylmi` process: what it maps before it does any work.
+#include <cmath>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -39,6 +40,31 @@ TEST_F(StartupCliTest, HugeHeapPagesDoNotChangeResults) {
   for (const char* key : {"status", "iterations", "primal_objective", "dual_objective",
                           "relative_gap", "primal_infeasibility", "dual_infeasibility"}) {
     EXPECT_EQ(with.at(key), without.at(key)) << key;
+  }
+}
+
+// OpenBLAS's worker threads start only when a solve asks for them (cli/blas_threads.cpp), and
+// a thread count in the user's environment still rules. `process_threads` in the JSON is the
+// process's own count (/proc/self/status) at the end of the solve; results agree throughout.
+TEST_F(StartupCliTest, BlasWorkerThreadsStartOnlyWhenAskedFor) {
+  const std::string file = std::string(DELAYLMI_TEST_DATA_DIR) + "/sdplib/theta1.dat-s";
+  const std::string no_env = "env -u OPENBLAS_NUM_THREADS -u GOTO_NUM_THREADS -u OMP_NUM_THREADS";
+  auto solve = [&](const std::string& env, const std::string& threads) {
+    const std::string out = (dir_ / "out.json").string();
+    EXPECT_EQ(run("sdp solve --quiet '" + file + "' " + threads + " --json '" + out + "'", env), 0)
+        << read(dir_ / "stderr");
+    return nlohmann::json::parse(read(out));
+  };
+  const auto one = solve(no_env, "");
+  EXPECT_EQ(one.at("process_threads"), 1) << "a BLAS worker was started at load time";
+  const auto two = solve(no_env, "--threads 2");
+  EXPECT_EQ(two.at("process_threads"), 2);
+  const auto from_env = solve(no_env + " OPENBLAS_NUM_THREADS=2", "--threads 0");
+  EXPECT_EQ(from_env.at("process_threads"), 2) << "the environment's thread count was overridden";
+  const double p = one.at("primal_objective").get<double>();
+  for (const auto* j : {&two, &from_env}) {
+    EXPECT_EQ(j->at("status"), one.at("status"));
+    EXPECT_NEAR(j->at("primal_objective").get<double>(), p, 1e-8 * std::abs(p));
   }
 }
 

@@ -1,0 +1,73 @@
+// OpenBLAS's worker threads, started on demand rather than while the process loads.
+//
+// Why: OpenBLAS (linked statically, see CMakeLists.txt DELAYLMI_STATIC_DEPS) starts one worker
+// thread per CPU from its load-time constructor, each mapping a 128 MiB buffer, before main
+// runs — and the solver then uses one BLAS thread unless `--threads` asks for more
+// (sdp::Settings::threads = 1). On this project's 2-CPU machines that start costs ≈ 1 ms of
+// the ≈ 10 ms a small SDP (control1) takes from exec to exit.
+//
+// How: the constructor below has a priority, so it runs before every constructor without one,
+// OpenBLAS's gotoblas_init among them (prioritised entries come first in .init_array, whatever
+// the link order). If the user has not set a thread count in the environment, it sets
+// OPENBLAS_NUM_THREADS=1 for OpenBLAS to read; main() removes it again at once
+// (restore_blas_environment), and `--threads N` starts N − 1 workers through
+// openblas_set_num_threads. With a shared OpenBLAS, whose constructor runs before any of the
+// executable's, the setting simply comes too late and changes nothing.
+#include "blas_threads.hpp"
+
+#include <cstdlib>
+#include <fstream>
+#include <string>
+
+#include <sched.h>
+
+namespace delaylmi::cli {
+
+namespace {
+
+bool g_deferred = false;
+
+bool thread_count_in_environment() {
+  for (const char* name : {"OPENBLAS_NUM_THREADS", "GOTO_NUM_THREADS", "OMP_NUM_THREADS"}) {
+    const char* value = std::getenv(name);
+    if (value != nullptr && *value != '\0') return true;
+  }
+  return false;
+}
+
+__attribute__((constructor(101))) void defer_blas_threads() {
+  if (thread_count_in_environment()) return;
+  g_deferred = setenv("OPENBLAS_NUM_THREADS", "1", 0) == 0;
+}
+
+}  // namespace
+
+void restore_blas_environment() {
+  if (g_deferred) unsetenv("OPENBLAS_NUM_THREADS");
+}
+
+int blas_threads_for(int requested) {
+  if (requested > 0 || !g_deferred) return requested;
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) != 0) return 1;
+  const int cpus = CPU_COUNT(&set);
+  return cpus > 0 ? cpus : 1;
+}
+
+int process_threads() {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line)) {
+    if (line.rfind("Threads:", 0) == 0) {
+      try {
+        return std::stoi(line.substr(8));
+      } catch (const std::exception&) {
+        return -1;
+      }
+    }
+  }
+  return -1;
+}
+
+}  // namespace delaylmi::cli
