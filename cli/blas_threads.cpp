@@ -13,6 +13,14 @@
 // (restore_blas_environment), and `--threads N` starts N − 1 workers through
 // openblas_set_num_threads. With a shared OpenBLAS, whose constructor runs before any of the
 // executable's, the setting simply comes too late and changes nothing.
+//
+// Consequence for the other commands (receptance, place, statespace, teleop), which call
+// OpenBLAS through Eigen without a thread setting of their own: they now run it on one thread
+// too, as `sdp solve` always did, unless the environment sets a count. Their matrices are
+// small (tens of rows), so OpenBLAS's threads brought no speed, and on a loaded machine they
+// cost much (receptance tc1, GA, next to a compiler on the other core: 11–19 s with them,
+// 6–7 s without); results no longer depend on the number of CPUs (before: last-digit
+// differences in the receptance roots).
 #include "blas_threads.hpp"
 
 #include <cstdlib>
