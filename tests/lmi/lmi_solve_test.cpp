@@ -5,12 +5,14 @@
 #include <complex>
 #include <filesystem>
 #include <random>
+#include <string>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <Eigen/SVD>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <lmi/problem.hpp>
 #include <lmi/solve.hpp>
@@ -341,8 +343,11 @@ TEST_P(ExternalSolverTest, SameOptimumAsTheInHouseSolver) {
   ASSERT_EQ(ours.status, Status::kOptimal) << ours.message;
   SolveOptions o;
   o.backend = backend;
+  // One file per backend and process: ctest runs the csdp and sdpa instances at the same time,
+  // and with one shared name one removed the file the other was about to check.
   const std::filesystem::path exported =
-      std::filesystem::temp_directory_path() / "delaylmi_lmi_brl.dat-s";
+      std::filesystem::temp_directory_path() /
+      ("delaylmi_lmi_brl_" + to_string(backend) + "_" + std::to_string(::getpid()) + ".dat-s");
   o.export_path = exported;
   const Result theirs = solve(p, o);
   if (theirs.status == Status::kBackendUnavailable) {
@@ -364,6 +369,7 @@ TEST_P(ExternalSolverTest, SameOptimumAsTheInHouseSolver) {
   } else {
     EXPECT_NE(inf.status, Status::kFeasible) << inf.message;
   }
+  std::filesystem::remove(exported);
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends,

@@ -3,6 +3,7 @@
 #include <fstream>
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include "analysis/receptance/invalid_input.hpp"
 #include "problems/flexarm/flexarm.hpp"
@@ -62,7 +63,8 @@ TEST(FlexArmDataTest, ModelMatricesMatchSpec) {
 }
 
 TEST(FlexArmDataTest, BadDataFileNamesTheKey) {
-  const auto path = std::filesystem::temp_directory_path() / "delaylmi_flexarm_bad.toml";
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("delaylmi_flexarm_bad_" + std::to_string(::getpid()) + ".toml");
   {
     std::ofstream out(path);
     out << "[parameters]\nks = { value = \"x\", printed = \"0.1772\" }\n";

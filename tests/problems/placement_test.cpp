@@ -12,6 +12,7 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include "analysis/placement/bessel_legendre_analysis.hpp"
 #include "analysis/placement/synthesis.hpp"
@@ -135,7 +136,8 @@ TEST(PlacementTest, ExportedTc2AnalysisMatchesSpecInstance) {
   // tests/data/specs/tc2_analysis_21.dat-s is the spec's TC2 / (2,1) instance (§3.6): the same
   // SDP, so the optimum of our export equals the file's (compared as values, not files).
   const std::filesystem::path out =
-      std::filesystem::temp_directory_path() / "delaylmi_placement_tc2_analysis_21.dat-s";
+      std::filesystem::temp_directory_path() /
+      ("delaylmi_placement_tc2_analysis_21_" + std::to_string(::getpid()) + ".dat-s");
   pl::AnalysisOptions o;
   o.solve.export_path = out;
   const pl::AnalysisReport r = pl::analyse(arm(), gain(2), o);
