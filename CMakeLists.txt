@@ -61,8 +61,12 @@ if(DELAYLMI_STATIC_DEPS)
      AND NOT suitesparse_missing)
     find_package(Threads REQUIRED)
     set(BLAS_LIBRARIES ${OPENBLAS_STATIC_LIBRARY} ${GFORTRAN_LIBRARY} Threads::Threads m)
-    set(CHOLMOD_STATIC_LIBRARIES ${suitesparse_static} ${METIS_LIBRARY} ${GOMP_LIBRARY}
+    # METIS (shared only in Debian) is not linked: external/metis_on_demand.cpp defines the two
+    # entry points libcholmod.a calls and opens the library on the first call (start-up time).
+    set(CHOLMOD_STATIC_LIBRARIES ${suitesparse_static} delaylmi_metis_on_demand ${GOMP_LIBRARY}
       ${BLAS_LIBRARIES})
+    file(REAL_PATH "${METIS_LIBRARY}" DELAYLMI_METIS_LIBRARY)
+    set(DELAYLMI_METIS_ON_DEMAND ON)
     string(APPEND CMAKE_EXE_LINKER_FLAGS " -no-pie")
     message(STATUS "delaylmi: OpenBLAS and SuiteSparse linked statically (${OPENBLAS_STATIC_LIBRARY})")
     # Outside the sanitizer build, also GCC's OpenMP runtime, zlib and (for the `delaylmi`

@@ -5,7 +5,21 @@ file(GLOB analysis_include_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR
 if(analysis_sources)
   add_library(analysis STATIC ${analysis_sources})
   target_include_directories(analysis PUBLIC ${analysis_include_dirs})
-  target_link_libraries(analysis PUBLIC Eigen3::Eigen PRIVATE delaylmi::fmt NLopt::nlopt delaylmi_warnings)
+  target_link_libraries(analysis PUBLIC Eigen3::Eigen PRIVATE delaylmi::fmt delaylmi_warnings)
+  # NLopt is not linked either: nlp/src/nlopt_on_demand.cpp defines the C entry points the
+  # nlopt.hpp wrapper calls and opens the library on the first call (start-up time). Its
+  # headers give the prototypes; the library found here is the first one tried at run time.
+  get_target_property(nlopt_include_dirs NLopt::nlopt INTERFACE_INCLUDE_DIRECTORIES)
+  target_include_directories(analysis SYSTEM PRIVATE ${nlopt_include_dirs})
+  set(nlopt_library "")
+  foreach(config IN ITEMS "" _NONE _RELEASE _RELWITHDEBINFO _DEBUG)
+    get_target_property(location NLopt::nlopt IMPORTED_LOCATION${config})
+    if(location AND NOT nlopt_library)
+      file(REAL_PATH "${location}" nlopt_library)
+    endif()
+  endforeach()
+  set_property(SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/nlp/src/nlopt_on_demand.cpp APPEND PROPERTY
+    COMPILE_DEFINITIONS DELAYLMI_NLOPT_LIBRARY="${nlopt_library}")
   # Ipopt is not linked: analysis/nlp/src/ipopt_solver.cpp loads its C interface with dlopen when
   # it is first used (why: see that file). Its headers give the types; the library found here is
   # the first one tried at run time.

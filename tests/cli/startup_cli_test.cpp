@@ -11,10 +11,12 @@ namespace {
 
 using StartupCliTest = delaylmi::test::CliTest;
 
-// Ipopt (with MUMPS, SCOTCH and a second BLAS) is loaded by dlopen only when the receptance
-// optimiser asks for it (analysis/nlp/src/ipopt_solver.cpp): an SDP solve never maps it. The
+// Ipopt (with MUMPS, SCOTCH and a second BLAS) and NLopt are loaded by dlopen only when the
+// receptance optimiser asks for them (analysis/nlp/src/ipopt_solver.cpp, nlopt_on_demand.cpp),
+// and with the static CHOLMOD so is METIS, when CHOLMOD first asks for its ordering
+// (external/metis_on_demand.cpp): an SDP solve whose analysis takes AMD maps none of them. The
 // run-time linker's own trace (LD_DEBUG=libs) lists every library it looks up, dlopen included.
-TEST_F(StartupCliTest, AnSdpSolveDoesNotLoadIpopt) {
+TEST_F(StartupCliTest, AnSdpSolveDoesNotLoadIpoptNloptOrMetis) {
   const std::string file = std::string(DELAYLMI_TEST_DATA_DIR) + "/sdplib/truss1.dat-s";
   ASSERT_EQ(run("sdp solve --quiet '" + file + "'", "LD_DEBUG=libs"), 0) << read(dir_ / "stderr");
   const std::string trace = read(dir_ / "stderr");
@@ -23,6 +25,10 @@ TEST_F(StartupCliTest, AnSdpSolveDoesNotLoadIpopt) {
       << trace;
   EXPECT_EQ(trace.find("libipopt"), std::string::npos) << trace;
   EXPECT_EQ(trace.find("libdmumps"), std::string::npos) << trace;
+  EXPECT_EQ(trace.find("libnlopt"), std::string::npos) << trace;
+#ifdef DELAYLMI_METIS_ON_DEMAND
+  EXPECT_EQ(trace.find("libmetis"), std::string::npos) << trace;
+#endif
 }
 
 // The heap on huge pages (cli/heap_pages.cpp) is a memory policy only: the same problem gives
