@@ -1,12 +1,32 @@
 // delaylmi: command-line front end. Parses, loads, calls one library function, prints.
 #include <cstdio>
 #include <exception>
+#include <string_view>
 
 #include <CLI/CLI.hpp>
 
 #include "blas_threads.hpp"
 #include "commands/commands.hpp"
 #include "heap_pages.hpp"
+
+namespace {
+
+struct Command {
+  std::string_view name;
+  void (*add)(CLI::App&);
+};
+
+// In the order `delaylmi --help` lists them.
+constexpr Command kCommands[] = {
+    {"sdp", delaylmi::cli::register_sdp},
+    {"reproduce", delaylmi::cli::register_reproduce},
+    {"receptance", delaylmi::cli::register_receptance},
+    {"place", delaylmi::cli::register_place},
+    {"statespace", delaylmi::cli::register_statespace},
+    {"teleop", delaylmi::cli::register_teleop},
+};
+
+}  // namespace
 
 int main(int argc, char** argv) {
   delaylmi::cli::restore_blas_environment();
@@ -16,12 +36,18 @@ int main(int argc, char** argv) {
       "systems"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "delaylmi 0.1.0");
-  delaylmi::cli::register_sdp(app);
-  delaylmi::cli::register_reproduce(app);
-  delaylmi::cli::register_receptance(app);
-  delaylmi::cli::register_place(app);
-  delaylmi::cli::register_statespace(app);
-  delaylmi::cli::register_teleop(app);
+  // When the first argument names a command, only that command is built: CLI11 constructs
+  // every option eagerly, and all six commands cost ≈ 0.9 M instructions, most of what a
+  // process does before its work starts. Anything else (--help, --version, no argument, a
+  // typo) gets every command, so the top-level help and its errors are the full interface's;
+  // the command's own parse, help and errors are the same either way.
+  const Command* named = nullptr;
+  for (const Command& c : kCommands) {
+    if (argc > 1 && c.name == argv[1]) named = &c;
+  }
+  for (const Command& c : kCommands) {
+    if (named == nullptr || named == &c) c.add(app);
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::RuntimeError& e) {

@@ -31,6 +31,23 @@ TEST_F(StartupCliTest, AnSdpSolveDoesNotLoadIpoptNloptOrMetis) {
 #endif
 }
 
+// Only the command named by the first argument is built (cli/main.cpp); --help, --version and
+// unknown words get every command, so the top level still lists all six and rejects a typo.
+TEST_F(StartupCliTest, TopLevelHelpListsEveryCommand) {
+  ASSERT_EQ(run("--help"), 0) << read(dir_ / "stderr");
+  const std::string help = read(dir_ / "stdout");
+  for (const char* name : {"sdp", "reproduce", "receptance", "place", "statespace", "teleop"}) {
+    EXPECT_NE(help.find(std::string("\n  ") + name + " "), std::string::npos)
+        << name << "\n"
+        << help;
+  }
+  EXPECT_EQ(run("sdpx solve"), 2);
+  EXPECT_NE(read(dir_ / "stderr").find("A subcommand is required"), std::string::npos)
+      << read(dir_ / "stderr");
+  EXPECT_EQ(run("--version"), 0);
+  EXPECT_NE(read(dir_ / "stdout").find("delaylmi "), std::string::npos);
+}
+
 // The heap on huge pages (cli/heap_pages.cpp) is a memory policy only: the same problem gives
 // bit-identical results with it switched off.
 TEST_F(StartupCliTest, HugeHeapPagesDoNotChangeResults) {
