@@ -34,6 +34,7 @@ namespace delaylmi::cli {
 namespace {
 
 bool g_deferred = false;
+bool g_was_empty = false;  // OPENBLAS_NUM_THREADS was set, but empty: restored as such
 
 bool thread_count_in_environment() {
   for (const char* name : {"OPENBLAS_NUM_THREADS", "GOTO_NUM_THREADS", "OMP_NUM_THREADS"}) {
@@ -45,13 +46,20 @@ bool thread_count_in_environment() {
 
 __attribute__((constructor(101))) void defer_blas_threads() {
   if (thread_count_in_environment()) return;
-  g_deferred = setenv("OPENBLAS_NUM_THREADS", "1", 0) == 0;
+  // Set but empty counts as unset for OpenBLAS too (one worker per CPU), so it is overwritten.
+  g_was_empty = std::getenv("OPENBLAS_NUM_THREADS") != nullptr;
+  g_deferred = setenv("OPENBLAS_NUM_THREADS", "1", 1) == 0;
 }
 
 }  // namespace
 
 void restore_blas_environment() {
-  if (g_deferred) unsetenv("OPENBLAS_NUM_THREADS");
+  if (!g_deferred) return;
+  if (g_was_empty) {
+    setenv("OPENBLAS_NUM_THREADS", "", 1);
+  } else {
+    unsetenv("OPENBLAS_NUM_THREADS");
+  }
 }
 
 int blas_threads_for(int requested) {

@@ -80,6 +80,8 @@ TEST_F(StartupCliTest, BlasWorkerThreadsStartOnlyWhenAskedFor) {
   };
   const auto one = solve(no_env, "");
   EXPECT_EQ(one.at("process_threads"), 1) << "a BLAS worker was started at load time";
+  const auto empty = solve(no_env + " OPENBLAS_NUM_THREADS=", "");
+  EXPECT_EQ(empty.at("process_threads"), 1) << "an empty OPENBLAS_NUM_THREADS started workers";
   const auto two = solve(no_env, "--threads 2");
   EXPECT_EQ(two.at("process_threads"), 2);
   const auto from_env = solve(no_env + " OPENBLAS_NUM_THREADS=2", "--threads 0");
