@@ -5,8 +5,6 @@
 // dynamic OpenBLAS — measured ≈ 4–10 ms of start-up per process (more than solving a small
 // SDP), paid by every `delaylmi sdp solve` although only the receptance optimiser uses Ipopt.
 // The header is still used for the C types and prototypes (decltype only: no symbol is linked).
-#include <dlfcn.h>
-
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -16,6 +14,7 @@
 #include <fmt/core.h>
 
 #include "analysis/nlp/smooth_problem.hpp"
+#include "dynamic_library.hpp"
 
 namespace delaylmi::analysis::nlp {
 namespace {
@@ -74,23 +73,13 @@ struct IpoptApi {
 
 template <class F>
 bool resolve(void* lib, const char* name, F& f, std::string& error) {
-  f = reinterpret_cast<F>(dlsym(lib, name));
-  if (f == nullptr && error.empty()) error = fmt::format("the Ipopt library has no symbol {}", name);
-  return f != nullptr;
+  return detail::resolve(lib, name, "Ipopt", f, error);
 }
 
 IpoptApi load_ipopt() {
   IpoptApi api;
-  // The library found at configure time first, then the run-time linker's search by soname.
   std::string tried;
-  void* lib = nullptr;
-  for (const char* name : {DELAYLMI_IPOPT_LIBRARY, "libipopt.so.1", "libipopt.so"}) {
-    if (name[0] == '\0') continue;
-    lib = dlopen(name, RTLD_NOW | RTLD_LOCAL);
-    if (lib != nullptr) break;
-    const char* why = dlerror();
-    tried += fmt::format("{}{}", tried.empty() ? "" : "; ", why != nullptr ? why : name);
-  }
+  void* lib = detail::open_first({DELAYLMI_IPOPT_LIBRARY, "libipopt.so.1", "libipopt.so"}, tried);
   if (lib == nullptr) {
     api.error = fmt::format(
         "Ipopt could not be loaded (install the Debian package coinor-libipopt1v5): {}", tried);

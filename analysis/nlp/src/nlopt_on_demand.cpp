@@ -10,13 +10,12 @@
 // run-time linker's search by soname; minimize_nlopt reports nlopt_load_error() if neither loads.
 #include "nlopt_on_demand.hpp"
 
-#include <dlfcn.h>
-
-#include <initializer_list>
 #include <string>
 
 #include <fmt/core.h>
 #include <nlopt.h>
+
+#include "dynamic_library.hpp"
 
 namespace delaylmi::analysis::nlp::detail {
 namespace {
@@ -41,21 +40,13 @@ struct NloptApi {
 
 template <class F>
 void resolve(void* lib, const char* name, F& f, std::string& error) {
-  f = reinterpret_cast<F>(dlsym(lib, name));
-  if (f == nullptr && error.empty()) error = fmt::format("the NLopt library has no symbol {}", name);
+  detail::resolve(lib, name, "NLopt", f, error);
 }
 
 NloptApi load_nlopt() {
   NloptApi api;
   std::string tried;
-  void* lib = nullptr;
-  for (const char* name : {DELAYLMI_NLOPT_LIBRARY, "libnlopt.so.0", "libnlopt.so"}) {
-    if (name[0] == '\0') continue;
-    lib = dlopen(name, RTLD_NOW | RTLD_LOCAL);
-    if (lib != nullptr) break;
-    const char* why = dlerror();
-    tried += fmt::format("{}{}", tried.empty() ? "" : "; ", why != nullptr ? why : name);
-  }
+  void* lib = open_first({DELAYLMI_NLOPT_LIBRARY, "libnlopt.so.0", "libnlopt.so"}, tried);
   if (lib == nullptr) {
     api.error =
         fmt::format("NLopt could not be loaded (install the Debian package libnlopt0): {}", tried);
