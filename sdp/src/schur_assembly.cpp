@@ -5,7 +5,85 @@
 
 namespace delaylmi::sdp::detail {
 
-SchurAssembler::SchurAssembler(const Problem& problem) : m_(problem.num_constraints()) {
+namespace {
+
+// FKN's choice for part a of a symmetric block (Fujisawa, Kojima, Nakata 1997, §3): costs in
+// flops, gathers weighted ×3 against BLAS-3 work.
+Kernel choose_kernel(const BlockPlan& plan, std::size_t a) {
+  const ConstraintPart& pa = plan.parts[a];
+  const auto n = static_cast<double>(plan.n);
+  const auto k = static_cast<double>(pa.support.size());
+  const auto nnz_a = static_cast<double>(pa.fv.size());
+  const double rest = plan.suffix_nnz[a];
+  const double cost1 = n * nnz_a + n * n * k + 3 * rest;
+  const double cost2 = 3 * (n * nnz_a + k * rest);
+  const double cost3 = 3 * nnz_a * rest;
+  if (cost1 <= cost2 && cost1 <= cost3) return Kernel::kF1;
+  return cost2 <= cost3 ? Kernel::kF2 : Kernel::kF3;
+}
+
+// Kernels, F1 parts and the position table of a symmetric block (BlockPlan).
+void plan_kernels(BlockPlan& plan, std::size_t table_bytes) {
+  plan.kernel.resize(plan.parts.size());
+  for (std::size_t a = 0; a < plan.parts.size(); ++a) {
+    plan.kernel[a] = choose_kernel(plan, a);
+    if (plan.kernel[a] != Kernel::kF1) continue;
+    plan.f1_parts.push_back(a);
+    ConstraintPart& part = plan.parts[a];
+    const std::size_t k = part.support.size();
+    part.full_support = static_cast<Index>(k) == plan.n;  // support is sorted and unique
+    part.tptr.assign(k + 1, 0);
+    for (const Index s : part.fr_local) ++part.tptr[static_cast<std::size_t>(s) + 1];
+    for (std::size_t s = 0; s < k; ++s) part.tptr[s + 1] += part.tptr[s];
+    std::vector<Index> next(part.tptr.begin(), part.tptr.end() - 1);
+    part.tc.resize(part.fv.size());
+    part.tv.resize(part.fv.size());
+    for (std::size_t t = 0; t < part.fv.size(); ++t) {
+      const auto e = static_cast<std::size_t>(next[static_cast<std::size_t>(part.fr_local[t])]++);
+      part.tc[e] = part.fc[t];
+      part.tv[e] = part.fv[t];
+    }
+  }
+  if (plan.f1_parts.size() < 2) return;  // one row: the direct gather is as good
+  std::vector<Index> codes;  // r + c·n of every upper-triangle entry (r ≤ c)
+  for (const auto& part : plan.parts) {
+    for (std::size_t t = 0; t < part.ur.size(); ++t) {
+      codes.push_back(std::min(part.ur[t], part.uc[t]) + std::max(part.ur[t], part.uc[t]) * plan.n);
+    }
+  }
+  std::sort(codes.begin(), codes.end());
+  codes.erase(std::unique(codes.begin(), codes.end()), codes.end());
+  const std::size_t per_part = codes.size() * sizeof(double);
+  const std::size_t chunk = per_part == 0 ? 0 : table_bytes / per_part;
+  // A table of fewer than eight parts at a time (huge blocks) gains nothing over the gathers.
+  if (chunk < std::min<std::size_t>(8, plan.f1_parts.size())) {
+    plan.f1_parts.clear();
+    return;
+  }
+  plan.f1_chunk = std::min(chunk, plan.f1_parts.size());
+  plan.pos_o1.reserve(codes.size());
+  plan.pos_o2.reserve(codes.size());
+  for (const Index code : codes) {
+    const Index r = code % plan.n;
+    const Index c = code / plan.n;
+    plan.pos_o1.push_back(r + c * plan.n);
+    plan.pos_o2.push_back(c + r * plan.n);
+  }
+  for (auto& part : plan.parts) {
+    part.up.reserve(part.ur.size());
+    for (std::size_t t = 0; t < part.ur.size(); ++t) {
+      const Index code =
+          std::min(part.ur[t], part.uc[t]) + std::max(part.ur[t], part.uc[t]) * plan.n;
+      part.up.push_back(static_cast<Index>(
+          std::lower_bound(codes.begin(), codes.end(), code) - codes.begin()));
+    }
+  }
+}
+
+}  // namespace
+
+SchurAssembler::SchurAssembler(const Problem& problem, std::size_t table_bytes)
+    : m_(problem.num_constraints()) {
   plans_.resize(problem.blocks.size());
   for (std::size_t k = 0; k < problem.blocks.size(); ++k) {
     plans_[k].block = static_cast<Index>(k);
@@ -73,6 +151,7 @@ SchurAssembler::SchurAssembler(const Problem& problem) : m_(problem.num_constrai
     for (std::size_t a = plan.parts.size(); a-- > 0;) {
       plan.suffix_nnz[a] = plan.suffix_nnz[a + 1] + static_cast<double>(plan.parts[a].fv.size());
     }
+    if (plan.kind != BlockKind::kDiagonal) plan_kernels(plan, table_bytes);
     if (plan.kind == BlockKind::kDiagonal) {
       plan.lp_entries.assign(static_cast<std::size_t>(plan.n), {});
       for (std::size_t a = 0; a < plan.parts.size(); ++a) {
@@ -191,82 +270,185 @@ double inner_upper(const ConstraintPart& pb, const Eigen::MatrixXd& F) {
   return s;
 }
 
+// Rows [i0, i0 + R) of Σ_e tv[e]·W[:, tc[e]] over e in [e0, e1), summed in registers.
+template <Index R>
+void sum_columns(const ConstraintPart& pa, const Eigen::MatrixXd& W, std::size_t e0,
+                 std::size_t e1, Index i0, double* o) {
+  using Rows = Eigen::Array<double, R, 1>;
+  Rows acc = Rows::Zero();
+  for (std::size_t e = e0; e < e1; ++e) {
+    acc += pa.tv[e] * typename Rows::ConstMapType(W.data() + pa.tc[e] * W.rows() + i0);
+  }
+  typename Rows::MapType(o + i0) = acc;
+}
+
+// (A_a W)ᵀ[:, K] for an F1 part: column s (stride ld) is Σ tv[e]·W[:, tc[e]], summed into
+// registers eight (then four, two, one) rows at a time; each entry is 0 + the terms in entry
+// order, as the column-by-column axpys `Tt.col(s) += v·W.col(c)` would give it.
+void form_Tt(const ConstraintPart& pa, const Eigen::MatrixXd& W, double* out, Index ld) {
+  const Index n = W.rows();
+  const std::size_t k = pa.support.size();
+  for (std::size_t s = 0; s < k; ++s) {
+    double* o = out + static_cast<Index>(s) * ld;
+    const auto e0 = static_cast<std::size_t>(pa.tptr[s]);
+    const auto e1 = static_cast<std::size_t>(pa.tptr[s + 1]);
+    Index i0 = 0;
+    for (; i0 + 8 <= n; i0 += 8) sum_columns<8>(pa, W, e0, e1, i0, o);
+    if (i0 + 4 <= n) {
+      sum_columns<4>(pa, W, e0, e1, i0, o);
+      i0 += 4;
+    }
+    if (i0 + 2 <= n) {
+      sum_columns<2>(pa, W, e0, e1, i0, o);
+      i0 += 2;
+    }
+    if (i0 < n) sum_columns<1>(pa, W, e0, e1, i0, o);
+  }
+}
+
+constexpr std::size_t kLanes = 8;  // F1 rows a summed side by side (four SSE2 registers)
+using Lanes = Eigen::Array<double, kLanes, 1>;
+
+// F1 for part a: F = X[:,K] · (A_a W)[K,:] (dense n×n), K = the support of A_a.
+void f1_product(const BlockPlan& plan, const ConstraintPart& pa, const Eigen::MatrixXd& X,
+                const Eigen::MatrixXd& W, AssemblyWork& work) {
+  const auto k = static_cast<Index>(pa.support.size());
+  work.Tt.resize(plan.n, k);
+  form_Tt(pa, W, work.Tt.data(), plan.n);
+  if (pa.full_support) {
+    work.F.noalias() = X * work.Tt.transpose();
+    return;
+  }
+  work.XK.resize(plan.n, k);
+  for (Index c = 0; c < k; ++c) {
+    work.XK.col(c) = X.col(pa.support[static_cast<std::size_t>(c)]);
+  }
+  work.F.noalias() = work.XK * work.Tt.transpose();
+}
+
+// The F1 rows of a block through the table (BlockPlan::f1_parts): for a chunk of F1 parts,
+// S[p][j] = F_j[pos_o1[p]] + F_j[pos_o2[p]] with the chunk's parts j side by side; then for
+// every part b, M(a_j, b) = Σ_t uw[t]·S[up[t]][j] for all a_j ≤ b at once. Each M(a, b) is the
+// same sum, in the same order, as inner_upper(parts[b], F_a): the same numbers to the last bit.
+void assemble_f1_rows(const BlockPlan& plan, const Eigen::MatrixXd& X, const Eigen::MatrixXd& W,
+                      const Sink& sink, AssemblyWork& work) {
+  const std::size_t positions = plan.pos_o1.size();
+  const std::size_t total = plan.f1_parts.size();
+  for (std::size_t c0 = 0; c0 < total; c0 += plan.f1_chunk) {
+    const std::size_t width = std::min(plan.f1_chunk, total - c0);  // parts in this table
+    // Rows of the table padded with zeros to whole groups of kLanes.
+    const std::size_t stride = (width + kLanes - 1) / kLanes * kLanes;
+    work.table.resize(positions * stride);
+    double* S = work.table.data();
+    for (std::size_t p = 0; p < positions; ++p) {
+      std::fill(S + p * stride + width, S + (p + 1) * stride, 0.0);
+    }
+    auto tabulate = [&](std::size_t j, const double* f) {
+      for (std::size_t p = 0; p < positions; ++p) {
+        S[p * stride + j] = f[plan.pos_o1[p]] + f[plan.pos_o2[p]];
+      }
+    };
+    // One product per part: a batched X·[Tt_1 … Tt_q]ᵀ was tried (one BLAS call) and gains
+    // ≈ 5 % here, but the BLAS rounds it differently from the single products for some
+    // block orders (14, 9: last-bit differences), and the rows are meant to be the same
+    // numbers as the gathers'.
+    for (std::size_t j = 0; j < width; ++j) {
+      f1_product(plan, plan.parts[plan.f1_parts[c0 + j]], X, W, work);
+      tabulate(j, work.F.data());
+    }
+    const auto first = plan.f1_parts.begin() + static_cast<std::ptrdiff_t>(c0);
+    const auto last = first + static_cast<std::ptrdiff_t>(width);
+    for (std::size_t b = *first; b < plan.parts.size(); ++b) {
+      // The parts a_j ≤ b of this chunk: j < lanes.
+      const auto lanes =
+          static_cast<std::size_t>(std::upper_bound(first, last, b) - first);
+      const ConstraintPart& pb = plan.parts[b];
+      const std::size_t len = pb.uw.size();
+      const double* w = pb.uw.data();
+      const Index* up = pb.up.data();
+      for (std::size_t j0 = 0; j0 < lanes; j0 += kLanes) {
+        Lanes acc = Lanes::Zero();
+        for (std::size_t t = 0; t < len; ++t) {
+          acc += w[t] * Lanes::ConstMapType(S + static_cast<std::size_t>(up[t]) * stride + j0);
+        }
+        const std::size_t valid = std::min(kLanes, lanes - j0);
+        for (std::size_t l = 0; l < valid; ++l) {
+          sink(plan.f1_parts[c0 + j0 + l], b, acc(static_cast<Index>(l)));
+        }
+      }
+    }
+  }
+}
+
 void assemble_dense_block(const BlockPlan& plan, const Eigen::MatrixXd& X,
-                          const Eigen::MatrixXd& W, SchurMatrix& m) {
+                          const Eigen::MatrixXd& W, SchurMatrix& m, AssemblyWork& work) {
   const Sink sink{plan, m};
-  const auto n = static_cast<double>(plan.n);
-  Eigen::MatrixXd Tt;
-  Eigen::MatrixXd XK;
-  Eigen::MatrixXd F;
-  Eigen::MatrixXd H;
-  Eigen::MatrixXd Ht;
-  Eigen::MatrixXd WK;
-  Eigen::MatrixXd Xt;  // Xᵀ, formed when F3 is first used in this block
-  bool have_Xt = false;
+  const bool tabulated = plan.f1_chunk > 0;
+  bool have_Xt = false;  // work.Xt = Xᵀ of this block, formed when F3 is first used
+  if (tabulated) assemble_f1_rows(plan, X, W, sink, work);
   for (std::size_t a = 0; a < plan.parts.size(); ++a) {
     const ConstraintPart& pa = plan.parts[a];
     const auto k = static_cast<Index>(pa.support.size());
-    const auto nnz_a = static_cast<double>(pa.fv.size());
-    const double rest = plan.suffix_nnz[a];
-    // Costs in flops, gathers weighted ×3 against BLAS-3 work.
-    const double cost1 = n * nnz_a + n * n * static_cast<double>(k) + 3 * rest;
-    const double cost2 = 3 * (n * nnz_a + static_cast<double>(k) * rest);
-    const double cost3 = 3 * nnz_a * rest;
-    if (cost1 <= cost2 && cost1 <= cost3) {
-      // F1: F = X[:,K] · (A_a W)[K,:], dense, then <A_b, F>.
-      Tt.setZero(plan.n, k);
-      for (std::size_t t = 0; t < pa.fv.size(); ++t) {
-        Tt.col(pa.fr_local[t]).noalias() += pa.fv[t] * W.col(pa.fc[t]);
-      }
-      XK.resize(plan.n, k);
-      for (Index c = 0; c < k; ++c) XK.col(c) = X.col(pa.support[static_cast<std::size_t>(c)]);
-      F.noalias() = XK * Tt.transpose();
-      for (std::size_t b = a; b < plan.parts.size(); ++b) {
-        sink(a, b, inner_upper(plan.parts[b], F));
-      }
-    } else if (cost2 <= cost3) {
-      // F2: H = (X A_a)[:,K]; F(r,s) = H(r,:)·W(K,s) only where A_b has entries.
-      H.setZero(plan.n, k);
-      for (std::size_t t = 0; t < pa.fv.size(); ++t) {
-        H.col(pa.fc_local[t]).noalias() += pa.fv[t] * X.col(pa.fr[t]);
-      }
-      Ht = H.transpose();
-      WK.resize(k, plan.n);
-      for (Index r = 0; r < k; ++r) WK.row(r) = W.row(pa.support[static_cast<std::size_t>(r)]);
-      for (std::size_t b = a; b < plan.parts.size(); ++b) {
-        const ConstraintPart& pb = plan.parts[b];
-        double s = 0;
-        for (std::size_t t = 0; t < pb.uv.size(); ++t) {
-          const Index r = pb.ur[t];
-          const Index c = pb.uc[t];
-          const double frc = Ht.col(r).dot(WK.col(c));
-          s += r == c ? pb.uv[t] * frc : pb.uv[t] * (frc + Ht.col(c).dot(WK.col(r)));
+    switch (plan.kernel[a]) {
+      case Kernel::kF1: {
+        if (tabulated) break;
+        // F1: F = X[:,K] · (A_a W)[K,:], dense, then <A_b, F>.
+        f1_product(plan, pa, X, W, work);
+        for (std::size_t b = a; b < plan.parts.size(); ++b) {
+          sink(a, b, inner_upper(plan.parts[b], work.F));
         }
-        sink(a, b, s);
+        break;
       }
-    } else {
-      // F3: Σ_{(p,q)∈A_a} Σ_{(r,s)∈A_b} A_a[p,q] A_b[r,s] X[q,r] W[s,p]. X[q,r] is read as
-      // Xᵀ[r,q] (an exact transpose, not the symmetry of X: the same numbers), so that both
-      // factors come from one column (q of Xᵀ, p of W) instead of a row of X.
-      if (!have_Xt) {
-        Xt = X.transpose();
-        have_Xt = true;
-      }
-      for (std::size_t b = a; b < plan.parts.size(); ++b) {
-        const ConstraintPart& pb = plan.parts[b];
-        const double* fv_b = pb.fv.data();
-        const Index* fr_b = pb.fr.data();
-        const Index* fc_b = pb.fc.data();
-        const std::size_t len_b = pb.fv.size();
-        double s = 0;
+      case Kernel::kF2: {
+        // F2: H = (X A_a)[:,K]; F(r,s) = H(r,:)·W(K,s) only where A_b has entries.
+        work.H.setZero(plan.n, k);
         for (std::size_t t = 0; t < pa.fv.size(); ++t) {
-          const double* xq = Xt.data() + pa.fc[t] * plan.n;
-          const double* wp = W.data() + pa.fr[t] * plan.n;
-          double inner = 0;
-          for (std::size_t u = 0; u < len_b; ++u) inner += fv_b[u] * xq[fr_b[u]] * wp[fc_b[u]];
-          s += pa.fv[t] * inner;
+          work.H.col(pa.fc_local[t]).noalias() += pa.fv[t] * X.col(pa.fr[t]);
         }
-        sink(a, b, s);
+        work.Ht = work.H.transpose();
+        work.WK.resize(k, plan.n);
+        for (Index r = 0; r < k; ++r) {
+          work.WK.row(r) = W.row(pa.support[static_cast<std::size_t>(r)]);
+        }
+        for (std::size_t b = a; b < plan.parts.size(); ++b) {
+          const ConstraintPart& pb = plan.parts[b];
+          double s = 0;
+          for (std::size_t t = 0; t < pb.uv.size(); ++t) {
+            const Index r = pb.ur[t];
+            const Index c = pb.uc[t];
+            const double frc = work.Ht.col(r).dot(work.WK.col(c));
+            s += r == c ? pb.uv[t] * frc
+                        : pb.uv[t] * (frc + work.Ht.col(c).dot(work.WK.col(r)));
+          }
+          sink(a, b, s);
+        }
+        break;
+      }
+      case Kernel::kF3: {
+        // F3: Σ_{(p,q)∈A_a} Σ_{(r,s)∈A_b} A_a[p,q] A_b[r,s] X[q,r] W[s,p]. X[q,r] is read as
+        // Xᵀ[r,q] (an exact transpose, not the symmetry of X: the same numbers), so that both
+        // factors come from one column (q of Xᵀ, p of W) instead of a row of X.
+        if (!have_Xt) {
+          work.Xt = X.transpose();
+          have_Xt = true;
+        }
+        for (std::size_t b = a; b < plan.parts.size(); ++b) {
+          const ConstraintPart& pb = plan.parts[b];
+          const double* fv_b = pb.fv.data();
+          const Index* fr_b = pb.fr.data();
+          const Index* fc_b = pb.fc.data();
+          const std::size_t len_b = pb.fv.size();
+          double s = 0;
+          for (std::size_t t = 0; t < pa.fv.size(); ++t) {
+            const double* xq = work.Xt.data() + pa.fc[t] * plan.n;
+            const double* wp = W.data() + pa.fr[t] * plan.n;
+            double inner = 0;
+            for (std::size_t u = 0; u < len_b; ++u) inner += fv_b[u] * xq[fr_b[u]] * wp[fc_b[u]];
+            s += pa.fv[t] * inner;
+          }
+          sink(a, b, s);
+        }
+        break;
       }
     }
   }
@@ -289,6 +471,15 @@ void assemble_diagonal_block(const BlockPlan& plan, const Eigen::MatrixXd& x,
 
 }  // namespace
 
+std::array<Index, 4> SchurAssembler::kernel_counts() const {
+  std::array<Index, 4> n{};
+  for (const auto& plan : plans_) {
+    for (const Kernel k : plan.kernel) ++n[static_cast<std::size_t>(k)];
+    if (plan.f1_chunk > 0) n[3] += static_cast<Index>(plan.f1_parts.size());
+  }
+  return n;
+}
+
 void SchurAssembler::assemble(const BlockMatrix& X, const BlockMatrix& W, SchurMatrix& m) const {
   if (m.storage == SchurStorage::kDense) {
     m.dense.setZero();
@@ -300,7 +491,7 @@ void SchurAssembler::assemble(const BlockMatrix& X, const BlockMatrix& W, SchurM
     if (plan.kind == BlockKind::kDiagonal) {
       assemble_diagonal_block(plan, X.blocks[k], W.blocks[k], m);
     } else {
-      assemble_dense_block(plan, X.blocks[k], W.blocks[k], m);
+      assemble_dense_block(plan, X.blocks[k], W.blocks[k], m, work_);
     }
   }
 }
