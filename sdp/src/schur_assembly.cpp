@@ -7,6 +7,8 @@ namespace delaylmi::sdp::detail {
 
 namespace {
 
+constexpr std::size_t kLanes = 8;  // F1 rows a summed side by side (four SSE2 registers)
+
 // FKN's choice for part a of a symmetric block (Fujisawa, Kojima, Nakata 1997, §3): costs in
 // flops, gathers weighted ×3 against BLAS-3 work.
 Kernel choose_kernel(const BlockPlan& plan, std::size_t a) {
@@ -53,6 +55,24 @@ void plan_kernels(BlockPlan& plan, std::size_t table_bytes) {
   }
   std::sort(codes.begin(), codes.end());
   codes.erase(std::unique(codes.begin(), codes.end()), codes.end());
+  // Worth it? In gathers: row by row, Σ_{a ∈ F1} Σ_{b ≥ a} |A_b|; through the table, the
+  // table (|F1|·positions) plus one group of kLanes rows a ≤ b, counted as two, per entry of b.
+  double gathers = 0;
+  double tabulated = static_cast<double>(plan.f1_parts.size() * codes.size());
+  std::size_t lanes = 0;
+  double suffix = 0;
+  for (std::size_t b = plan.parts.size(); b-- > 0;) {
+    suffix += static_cast<double>(plan.parts[b].uw.size());
+    if (plan.kernel[b] == Kernel::kF1) gathers += suffix;
+  }
+  for (std::size_t b = 0; b < plan.parts.size(); ++b) {
+    if (plan.kernel[b] == Kernel::kF1) ++lanes;
+    tabulated += 2.0 * static_cast<double>(plan.parts[b].uw.size() * ((lanes + kLanes - 1) / kLanes));
+  }
+  if (tabulated >= gathers) {
+    plan.f1_parts.clear();
+    return;
+  }
   const std::size_t per_part = codes.size() * sizeof(double);
   const std::size_t chunk = per_part == 0 ? 0 : table_bytes / per_part;
   // A table of fewer than eight parts at a time (huge blocks) gains nothing over the gathers.
@@ -282,12 +302,25 @@ void sum_columns(const ConstraintPart& pa, const Eigen::MatrixXd& W, std::size_t
   typename Rows::MapType(o + i0) = acc;
 }
 
-// (A_a W)ᵀ[:, K] for an F1 part: column s (stride ld) is Σ tv[e]·W[:, tc[e]], summed into
-// registers eight (then four, two, one) rows at a time; each entry is 0 + the terms in entry
-// order, as the column-by-column axpys `Tt.col(s) += v·W.col(c)` would give it.
+// (A_a W)ᵀ[:, K] for an F1 part: column s (stride ld) is Σ tv[e]·W[:, tc[e]]. For a block of
+// order ≤ 64 and a part on all of it (control-type data: dense A_i), the columns are summed
+// in registers eight (then four, two, one) rows at a time: with a few entries per column,
+// axpys into memory would wait on each other's stores. Each entry is 0 + the terms in entry
+// order either way, as the column-by-column axpys `Tt.col(s) += v·W.col(c)` give it.
 void form_Tt(const ConstraintPart& pa, const Eigen::MatrixXd& W, double* out, Index ld) {
   const Index n = W.rows();
   const std::size_t k = pa.support.size();
+  if (n > 64 || !pa.full_support) {
+    // Long columns, or a small support (few columns, short sums): one axpy per entry, in
+    // entry order (streams W's columns), as FKN's F1 has it.
+    Eigen::Map<Eigen::MatrixXd, 0, Eigen::OuterStride<>> Tt(out, n, static_cast<Index>(k),
+                                                            Eigen::OuterStride<>(ld));
+    Tt.setZero();
+    for (std::size_t t = 0; t < pa.fv.size(); ++t) {
+      Tt.col(pa.fr_local[t]) += pa.fv[t] * W.col(pa.fc[t]);
+    }
+    return;
+  }
   for (std::size_t s = 0; s < k; ++s) {
     double* o = out + static_cast<Index>(s) * ld;
     const auto e0 = static_cast<std::size_t>(pa.tptr[s]);
@@ -306,7 +339,6 @@ void form_Tt(const ConstraintPart& pa, const Eigen::MatrixXd& W, double* out, In
   }
 }
 
-constexpr std::size_t kLanes = 8;  // F1 rows a summed side by side (four SSE2 registers)
 using Lanes = Eigen::Array<double, kLanes, 1>;
 
 // F1 for part a: F = X[:,K] · (A_a W)[K,:] (dense n×n), K = the support of A_a.
@@ -380,6 +412,59 @@ void assemble_f1_rows(const BlockPlan& plan, const Eigen::MatrixXd& X, const Eig
   }
 }
 
+// Row a of M from F2: H = (X A_a)[:,K]; F(r,s) = H(r,:)·W(K,s) only where A_b has entries.
+void f2_row(const BlockPlan& plan, std::size_t a, const Eigen::MatrixXd& X,
+            const Eigen::MatrixXd& W, const Sink& sink, AssemblyWork& work) {
+  const ConstraintPart& pa = plan.parts[a];
+  const auto k = static_cast<Index>(pa.support.size());
+  work.H.setZero(plan.n, k);
+  for (std::size_t t = 0; t < pa.fv.size(); ++t) {
+    work.H.col(pa.fc_local[t]).noalias() += pa.fv[t] * X.col(pa.fr[t]);
+  }
+  work.Ht = work.H.transpose();
+  work.WK.resize(k, plan.n);
+  for (Index r = 0; r < k; ++r) {
+    work.WK.row(r) = W.row(pa.support[static_cast<std::size_t>(r)]);
+  }
+  const Eigen::MatrixXd& Ht = work.Ht;
+  const Eigen::MatrixXd& WK = work.WK;
+  for (std::size_t b = a; b < plan.parts.size(); ++b) {
+    const ConstraintPart& pb = plan.parts[b];
+    double s = 0;
+    for (std::size_t t = 0; t < pb.uv.size(); ++t) {
+      const Index r = pb.ur[t];
+      const Index c = pb.uc[t];
+      const double frc = Ht.col(r).dot(WK.col(c));
+      s += r == c ? pb.uv[t] * frc : pb.uv[t] * (frc + Ht.col(c).dot(WK.col(r)));
+    }
+    sink(a, b, s);
+  }
+}
+
+// Row a of M from F3: Σ_{(p,q)∈A_a} Σ_{(r,s)∈A_b} A_a[p,q] A_b[r,s] X[q,r] W[s,p]. X[q,r] is
+// read as Xᵀ[r,q] (Xt: an exact transpose, not the symmetry of X: the same numbers), so that
+// both factors come from one column (q of Xᵀ, p of W) instead of a row of X.
+void f3_row(const BlockPlan& plan, std::size_t a, const Eigen::MatrixXd& Xt,
+            const Eigen::MatrixXd& W, const Sink& sink) {
+  const ConstraintPart& pa = plan.parts[a];
+  for (std::size_t b = a; b < plan.parts.size(); ++b) {
+    const ConstraintPart& pb = plan.parts[b];
+    const double* fv_b = pb.fv.data();
+    const Index* fr_b = pb.fr.data();
+    const Index* fc_b = pb.fc.data();
+    const std::size_t len_b = pb.fv.size();
+    double s = 0;
+    for (std::size_t t = 0; t < pa.fv.size(); ++t) {
+      const double* xq = Xt.data() + pa.fc[t] * plan.n;
+      const double* wp = W.data() + pa.fr[t] * plan.n;
+      double inner = 0;
+      for (std::size_t u = 0; u < len_b; ++u) inner += fv_b[u] * xq[fr_b[u]] * wp[fc_b[u]];
+      s += pa.fv[t] * inner;
+    }
+    sink(a, b, s);
+  }
+}
+
 void assemble_dense_block(const BlockPlan& plan, const Eigen::MatrixXd& X,
                           const Eigen::MatrixXd& W, SchurMatrix& m, AssemblyWork& work) {
   const Sink sink{plan, m};
@@ -387,69 +472,26 @@ void assemble_dense_block(const BlockPlan& plan, const Eigen::MatrixXd& X,
   bool have_Xt = false;  // work.Xt = Xᵀ of this block, formed when F3 is first used
   if (tabulated) assemble_f1_rows(plan, X, W, sink, work);
   for (std::size_t a = 0; a < plan.parts.size(); ++a) {
-    const ConstraintPart& pa = plan.parts[a];
-    const auto k = static_cast<Index>(pa.support.size());
     switch (plan.kernel[a]) {
       case Kernel::kF1: {
         if (tabulated) break;
         // F1: F = X[:,K] · (A_a W)[K,:], dense, then <A_b, F>.
-        f1_product(plan, pa, X, W, work);
+        f1_product(plan, plan.parts[a], X, W, work);
         for (std::size_t b = a; b < plan.parts.size(); ++b) {
           sink(a, b, inner_upper(plan.parts[b], work.F));
         }
         break;
       }
-      case Kernel::kF2: {
-        // F2: H = (X A_a)[:,K]; F(r,s) = H(r,:)·W(K,s) only where A_b has entries.
-        work.H.setZero(plan.n, k);
-        for (std::size_t t = 0; t < pa.fv.size(); ++t) {
-          work.H.col(pa.fc_local[t]).noalias() += pa.fv[t] * X.col(pa.fr[t]);
-        }
-        work.Ht = work.H.transpose();
-        work.WK.resize(k, plan.n);
-        for (Index r = 0; r < k; ++r) {
-          work.WK.row(r) = W.row(pa.support[static_cast<std::size_t>(r)]);
-        }
-        for (std::size_t b = a; b < plan.parts.size(); ++b) {
-          const ConstraintPart& pb = plan.parts[b];
-          double s = 0;
-          for (std::size_t t = 0; t < pb.uv.size(); ++t) {
-            const Index r = pb.ur[t];
-            const Index c = pb.uc[t];
-            const double frc = work.Ht.col(r).dot(work.WK.col(c));
-            s += r == c ? pb.uv[t] * frc
-                        : pb.uv[t] * (frc + work.Ht.col(c).dot(work.WK.col(r)));
-          }
-          sink(a, b, s);
-        }
+      case Kernel::kF2:
+        f2_row(plan, a, X, W, sink, work);
         break;
-      }
-      case Kernel::kF3: {
-        // F3: Σ_{(p,q)∈A_a} Σ_{(r,s)∈A_b} A_a[p,q] A_b[r,s] X[q,r] W[s,p]. X[q,r] is read as
-        // Xᵀ[r,q] (an exact transpose, not the symmetry of X: the same numbers), so that both
-        // factors come from one column (q of Xᵀ, p of W) instead of a row of X.
+      case Kernel::kF3:
         if (!have_Xt) {
           work.Xt = X.transpose();
           have_Xt = true;
         }
-        for (std::size_t b = a; b < plan.parts.size(); ++b) {
-          const ConstraintPart& pb = plan.parts[b];
-          const double* fv_b = pb.fv.data();
-          const Index* fr_b = pb.fr.data();
-          const Index* fc_b = pb.fc.data();
-          const std::size_t len_b = pb.fv.size();
-          double s = 0;
-          for (std::size_t t = 0; t < pa.fv.size(); ++t) {
-            const double* xq = work.Xt.data() + pa.fc[t] * plan.n;
-            const double* wp = W.data() + pa.fr[t] * plan.n;
-            double inner = 0;
-            for (std::size_t u = 0; u < len_b; ++u) inner += fv_b[u] * xq[fr_b[u]] * wp[fc_b[u]];
-            s += pa.fv[t] * inner;
-          }
-          sink(a, b, s);
-        }
+        f3_row(plan, a, work.Xt, W, sink);
         break;
-      }
     }
   }
 }
