@@ -8,6 +8,7 @@ namespace delaylmi::sdp::detail {
 namespace {
 
 constexpr std::size_t kLanes = 8;  // F1 rows a summed side by side (four SSE2 registers)
+constexpr Index kRegisterOrder = 64;  // form_Tt sums in registers up to this block order
 
 // FKN's choice for part a of a symmetric block (Fujisawa, Kojima, Nakata 1997, §3): costs in
 // flops, gathers weighted ×3 against BLAS-3 work.
@@ -27,6 +28,7 @@ Kernel choose_kernel(const BlockPlan& plan, std::size_t a) {
 // Kernels, F1 parts and the position table of a symmetric block (BlockPlan).
 void plan_kernels(BlockPlan& plan, std::size_t table_bytes) {
   plan.kernel.resize(plan.parts.size());
+  std::vector<Index> next;
   for (std::size_t a = 0; a < plan.parts.size(); ++a) {
     plan.kernel[a] = choose_kernel(plan, a);
     if (plan.kernel[a] != Kernel::kF1) continue;
@@ -34,10 +36,11 @@ void plan_kernels(BlockPlan& plan, std::size_t table_bytes) {
     ConstraintPart& part = plan.parts[a];
     const std::size_t k = part.support.size();
     part.full_support = static_cast<Index>(k) == plan.n;  // support is sorted and unique
+    if (!part.full_support || plan.n > kRegisterOrder) continue;  // form_Tt's axpy path
     part.tptr.assign(k + 1, 0);
     for (const Index s : part.fr_local) ++part.tptr[static_cast<std::size_t>(s) + 1];
     for (std::size_t s = 0; s < k; ++s) part.tptr[s + 1] += part.tptr[s];
-    std::vector<Index> next(part.tptr.begin(), part.tptr.end() - 1);
+    next.assign(part.tptr.begin(), part.tptr.end() - 1);
     part.tc.resize(part.fv.size());
     part.tv.resize(part.fv.size());
     for (std::size_t t = 0; t < part.fv.size(); ++t) {
@@ -47,29 +50,54 @@ void plan_kernels(BlockPlan& plan, std::size_t table_bytes) {
     }
   }
   if (plan.f1_parts.size() < 2) return;  // one row: the direct gather is as good
-  std::vector<Index> codes;  // r + c·n of every upper-triangle entry (r ≤ c)
-  for (const auto& part : plan.parts) {
-    for (std::size_t t = 0; t < part.ur.size(); ++t) {
-      codes.push_back(std::min(part.ur[t], part.uc[t]) + std::max(part.ur[t], part.uc[t]) * plan.n);
-    }
-  }
-  std::sort(codes.begin(), codes.end());
-  codes.erase(std::unique(codes.begin(), codes.end()), codes.end());
   // Worth it? In gathers: row by row, Σ_{a ∈ F1} Σ_{b ≥ a} |A_b|; through the table, the
   // table (|F1|·positions) plus one group of kLanes rows a ≤ b, counted as two, per entry of b.
   double gathers = 0;
-  double tabulated = static_cast<double>(plan.f1_parts.size() * codes.size());
+  double groups = 0;
   std::size_t lanes = 0;
   double suffix = 0;
+  std::size_t upper_entries = 0;
   for (std::size_t b = plan.parts.size(); b-- > 0;) {
     suffix += static_cast<double>(plan.parts[b].uw.size());
     if (plan.kernel[b] == Kernel::kF1) gathers += suffix;
   }
   for (std::size_t b = 0; b < plan.parts.size(); ++b) {
     if (plan.kernel[b] == Kernel::kF1) ++lanes;
-    tabulated += 2.0 * static_cast<double>(plan.parts[b].uw.size() * ((lanes + kLanes - 1) / kLanes));
+    const std::size_t len = plan.parts[b].uw.size();
+    groups += 2.0 * static_cast<double>(len * ((lanes + kLanes - 1) / kLanes));
+    upper_entries += len;
   }
-  if (tabulated >= gathers) {
+  if (groups >= gathers) {  // not even with an empty table
+    plan.f1_parts.clear();
+    return;
+  }
+  // The positions: r + c·n (r ≤ c) of every upper-triangle entry, sorted and unique.
+  auto code_of = [&](const ConstraintPart& part, std::size_t t) {
+    return std::min(part.ur[t], part.uc[t]) + std::max(part.ur[t], part.uc[t]) * plan.n;
+  };
+  std::vector<Index> codes;
+  std::vector<int> slot;  // small blocks: position of each code (−1: none), no sort
+  const bool small = plan.n <= 256;
+  if (small) {
+    slot.assign(static_cast<std::size_t>(plan.n * plan.n), -1);
+    for (const auto& part : plan.parts) {
+      for (std::size_t t = 0; t < part.ur.size(); ++t) slot[static_cast<std::size_t>(code_of(part, t))] = 0;
+    }
+    for (std::size_t c = 0; c < slot.size(); ++c) {
+      if (slot[c] == 0) {
+        slot[c] = static_cast<int>(codes.size());
+        codes.push_back(static_cast<Index>(c));
+      }
+    }
+  } else {
+    codes.reserve(upper_entries);
+    for (const auto& part : plan.parts) {
+      for (std::size_t t = 0; t < part.ur.size(); ++t) codes.push_back(code_of(part, t));
+    }
+    std::sort(codes.begin(), codes.end());
+    codes.erase(std::unique(codes.begin(), codes.end()), codes.end());
+  }
+  if (groups + static_cast<double>(plan.f1_parts.size() * codes.size()) >= gathers) {
     plan.f1_parts.clear();
     return;
   }
@@ -90,12 +118,12 @@ void plan_kernels(BlockPlan& plan, std::size_t table_bytes) {
     plan.pos_o2.push_back(c + r * plan.n);
   }
   for (auto& part : plan.parts) {
-    part.up.reserve(part.ur.size());
+    part.up.resize(part.ur.size());
     for (std::size_t t = 0; t < part.ur.size(); ++t) {
-      const Index code =
-          std::min(part.ur[t], part.uc[t]) + std::max(part.ur[t], part.uc[t]) * plan.n;
-      part.up.push_back(static_cast<Index>(
-          std::lower_bound(codes.begin(), codes.end(), code) - codes.begin()));
+      const Index code = code_of(part, t);
+      part.up[t] = small ? static_cast<Index>(slot[static_cast<std::size_t>(code)])
+                         : static_cast<Index>(std::lower_bound(codes.begin(), codes.end(), code) -
+                                              codes.begin());
     }
   }
 }
@@ -110,6 +138,11 @@ SchurAssembler::SchurAssembler(const Problem& problem, std::size_t table_bytes)
     plans_[k].kind = problem.blocks[k].kind;
     plans_[k].n = problem.blocks[k].size;
   }
+  std::vector<std::size_t> parts_per_block(plans_.size(), 0);
+  for (const auto& A : problem.A) {
+    for (const auto& e : A.parts) ++parts_per_block[static_cast<std::size_t>(e.block)];
+  }
+  for (std::size_t k = 0; k < plans_.size(); ++k) plans_[k].parts.reserve(parts_per_block[k]);
   for (Index i = 0; i < m_; ++i) {
     for (const auto& e : problem.A[static_cast<std::size_t>(i)].parts) {
       ConstraintPart part;
@@ -117,6 +150,11 @@ SchurAssembler::SchurAssembler(const Problem& problem, std::size_t table_bytes)
       part.ur = e.row;
       part.uc = e.col;
       part.uv = e.value;
+      if (problem.blocks[static_cast<std::size_t>(e.block)].kind == BlockKind::kDiagonal) {
+        part.fv = e.value;  // diagonal: the entry lists are the upper ones; no kernels
+        plans_[static_cast<std::size_t>(e.block)].parts.push_back(std::move(part));
+        continue;
+      }
       const std::size_t full = 2 * e.value.size();
       part.fr.reserve(full);
       part.fc.reserve(full);
@@ -163,10 +201,16 @@ SchurAssembler::SchurAssembler(const Problem& problem, std::size_t table_bytes)
     }
   }
   for (auto& plan : plans_) {
-    std::stable_sort(plan.parts.begin(), plan.parts.end(),
-                     [](const ConstraintPart& a, const ConstraintPart& b) {
-                       return a.fv.size() > b.fv.size();
-                     });
+    // Densest first (stable): sort an index, then move each part once.
+    std::vector<std::size_t> order(plan.parts.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return plan.parts[a].fv.size() > plan.parts[b].fv.size();
+    });
+    std::vector<ConstraintPart> sorted;
+    sorted.reserve(plan.parts.size());
+    for (const std::size_t a : order) sorted.push_back(std::move(plan.parts[a]));
+    plan.parts.swap(sorted);
     plan.suffix_nnz.assign(plan.parts.size() + 1, 0.0);
     for (std::size_t a = plan.parts.size(); a-- > 0;) {
       plan.suffix_nnz[a] = plan.suffix_nnz[a + 1] + static_cast<double>(plan.parts[a].fv.size());
@@ -310,7 +354,7 @@ void sum_columns(const ConstraintPart& pa, const Eigen::MatrixXd& W, std::size_t
 void form_Tt(const ConstraintPart& pa, const Eigen::MatrixXd& W, double* out, Index ld) {
   const Index n = W.rows();
   const std::size_t k = pa.support.size();
-  if (n > 64 || !pa.full_support) {
+  if (n > kRegisterOrder || !pa.full_support) {
     // Long columns, or a small support (few columns, short sums): one axpy per entry, in
     // entry order (streams W's columns), as FKN's F1 has it.
     Eigen::Map<Eigen::MatrixXd, 0, Eigen::OuterStride<>> Tt(out, n, static_cast<Index>(k),

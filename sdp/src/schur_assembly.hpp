@@ -11,7 +11,8 @@
 
 namespace delaylmi::sdp::detail {
 
-/// One constraint's entries inside one block, expanded for the kernels.
+/// One constraint's entries inside one block, expanded for the kernels (in a diagonal block
+/// only ur/uc/uv and fv, the same entries, are filled).
 struct ConstraintPart {
   Index constraint = 0;      // global constraint index i
   std::vector<Index> fr;     // full (both triangles) entry list: rows
@@ -33,7 +34,8 @@ struct ConstraintPart {
   // <A, F> = Σ_t uw[t]·S[up[t]] with S[p] = F[pos_o1[p]] + F[pos_o2[p]].
   std::vector<Index> up;
   // The full entry list grouped by fr_local (stable: each group in entry order), for F1's
-  // (A W)ᵀ[:, K]: column s gets Σ tv[e]·W[:, tc[e]] over e in [tptr[s], tptr[s+1]).
+  // (A W)ᵀ[:, K]: column s gets Σ tv[e]·W[:, tc[e]] over e in [tptr[s], tptr[s+1]). Only for
+  // F1 parts with full_support in blocks of order ≤ 64 (the others take one axpy per entry).
   std::vector<Index> tptr;
   std::vector<Index> tc;
   std::vector<double> tv;
