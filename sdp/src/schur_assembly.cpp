@@ -81,7 +81,9 @@ void plan_kernels(BlockPlan& plan, std::size_t table_bytes) {
   if (small) {
     slot.assign(static_cast<std::size_t>(plan.n * plan.n), -1);
     for (const auto& part : plan.parts) {
-      for (std::size_t t = 0; t < part.ur.size(); ++t) slot[static_cast<std::size_t>(code_of(part, t))] = 0;
+      for (std::size_t t = 0; t < part.ur.size(); ++t) {
+        slot[static_cast<std::size_t>(code_of(part, t))] = 0;
+      }
     }
     for (std::size_t c = 0; c < slot.size(); ++c) {
       if (slot[c] == 0) {
