@@ -348,29 +348,28 @@ void sum_columns(const ConstraintPart& pa, const Eigen::MatrixXd& W, std::size_t
   typename Rows::MapType(o + i0) = acc;
 }
 
-// (A_a W)ᵀ[:, K] for an F1 part: column s (stride ld) is Σ tv[e]·W[:, tc[e]]. For a block of
+// Tt = (A_a W)ᵀ[:, K] for an F1 part: column s is Σ tv[e]·W[:, tc[e]]. For a block of
 // order ≤ 64 and a part on all of it (control-type data: dense A_i), the columns are summed
 // in registers eight (then four, two, one) rows at a time: with a few entries per column,
 // axpys into memory would wait on each other's stores. Each entry is 0 + the terms in entry
 // order either way, as the column-by-column axpys `Tt.col(s) += v·W.col(c)` give it.
-void form_Tt(const ConstraintPart& pa, const Eigen::MatrixXd& W, double* out, Index ld) {
+void form_Tt(const ConstraintPart& pa, const Eigen::MatrixXd& W, Eigen::MatrixXd& Tt) {
   const Index n = W.rows();
-  const std::size_t k = pa.support.size();
+  const auto k = static_cast<Index>(pa.support.size());
   if (n > kRegisterOrder || !pa.full_support) {
     // Long columns, or a small support (few columns, short sums): one axpy per entry, in
     // entry order (streams W's columns), as FKN's F1 has it.
-    Eigen::Map<Eigen::MatrixXd, 0, Eigen::OuterStride<>> Tt(out, n, static_cast<Index>(k),
-                                                            Eigen::OuterStride<>(ld));
-    Tt.setZero();
+    Tt.setZero(n, k);
     for (std::size_t t = 0; t < pa.fv.size(); ++t) {
-      Tt.col(pa.fr_local[t]) += pa.fv[t] * W.col(pa.fc[t]);
+      Tt.col(pa.fr_local[t]).noalias() += pa.fv[t] * W.col(pa.fc[t]);
     }
     return;
   }
-  for (std::size_t s = 0; s < k; ++s) {
-    double* o = out + static_cast<Index>(s) * ld;
-    const auto e0 = static_cast<std::size_t>(pa.tptr[s]);
-    const auto e1 = static_cast<std::size_t>(pa.tptr[s + 1]);
+  Tt.resize(n, k);
+  for (Index s = 0; s < k; ++s) {
+    double* o = Tt.col(s).data();
+    const auto e0 = static_cast<std::size_t>(pa.tptr[static_cast<std::size_t>(s)]);
+    const auto e1 = static_cast<std::size_t>(pa.tptr[static_cast<std::size_t>(s) + 1]);
     Index i0 = 0;
     for (; i0 + 8 <= n; i0 += 8) sum_columns<8>(pa, W, e0, e1, i0, o);
     if (i0 + 4 <= n) {
@@ -388,11 +387,10 @@ void form_Tt(const ConstraintPart& pa, const Eigen::MatrixXd& W, double* out, In
 using Lanes = Eigen::Array<double, kLanes, 1>;
 
 // F1 for part a: F = X[:,K] · (A_a W)[K,:] (dense n×n), K = the support of A_a.
-void f1_product(const BlockPlan& plan, const ConstraintPart& pa, const Eigen::MatrixXd& X,
+inline void f1_product(const BlockPlan& plan, const ConstraintPart& pa, const Eigen::MatrixXd& X,
                 const Eigen::MatrixXd& W, AssemblyWork& work) {
   const auto k = static_cast<Index>(pa.support.size());
-  work.Tt.resize(plan.n, k);
-  form_Tt(pa, W, work.Tt.data(), plan.n);
+  form_Tt(pa, W, work.Tt);
   if (pa.full_support) {
     work.F.noalias() = X * work.Tt.transpose();
     return;
