@@ -356,7 +356,7 @@ void sum_columns(const ConstraintPart& pa, const Eigen::MatrixXd& W, std::size_t
 void form_Tt(const ConstraintPart& pa, const Eigen::MatrixXd& W, Eigen::MatrixXd& Tt) {
   const Index n = W.rows();
   const auto k = static_cast<Index>(pa.support.size());
-  if (n > kRegisterOrder || !pa.full_support) {
+  if (pa.tptr.empty()) {  // no column groups (plan_kernels: not full support, or n > 64)
     // Long columns, or a small support (few columns, short sums): one axpy per entry, in
     // entry order (streams W's columns), as FKN's F1 has it.
     Tt.setZero(n, k);
