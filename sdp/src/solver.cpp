@@ -31,6 +31,7 @@
 
 #include <fmt/core.h>
 
+#include "constraint_operator.hpp"
 #include "presolve_equalities.hpp"
 #include "schur_assembly.hpp"
 
@@ -129,28 +130,6 @@ void sparse_sym_product(const Eigen::MatrixXd& X, const Eigen::MatrixXd& T,
   }
 }
 
-/// out := A*(y), the same operations in the same order as apply_At, into an existing block
-/// matrix of the problem's structure.
-void apply_At_into(const Problem& p, const Eigen::VectorXd& y, BlockMatrix& out) {
-  for (auto& b : out.blocks) b.setZero();
-  for (Index i = 0; i < p.num_constraints(); ++i) {
-    if (y[i] == 0.0) continue;
-    for (const auto& part : p.A[static_cast<std::size_t>(i)].parts) {
-      auto& B = out.blocks[static_cast<std::size_t>(part.block)];
-      const bool diagonal = p.blocks[static_cast<std::size_t>(part.block)].kind == BlockKind::kDiagonal;
-      for (std::size_t t = 0; t < part.value.size(); ++t) {
-        const double v = y[i] * part.value[t];
-        if (diagonal) {
-          B(part.row[t], 0) += v;
-        } else {
-          B(part.row[t], part.col[t]) += v;
-          if (part.row[t] != part.col[t]) B(part.col[t], part.row[t]) += v;
-        }
-      }
-    }
-  }
-}
-
 /// max(0, −λmin(V)) over all blocks, the value max(0, −min_eigenvalue(V)) gives. A block with
 /// a Cholesky factor of V − τI, τ = 1e3·n·eps·‖V‖_F, has λmin > τ, far above the error of the
 /// symmetric QR algorithm (a small multiple of n·eps·‖V‖₂): its λmin is positive and its
@@ -197,7 +176,7 @@ class Ipm {
   /// a second time).
   Ipm(const Problem& p, const Settings& s, detail::SchurAssembler assembler,
       std::optional<GramFactor> gram = std::nullopt)
-      : p_(p), s_(s), assembler_(std::move(assembler)), gram_dense_(std::move(gram)) {}
+      : p_(p), s_(s), op_(p), assembler_(std::move(assembler)), gram_dense_(std::move(gram)) {}
   /// `t0`: when the solve began (solve_seconds and the time limit include the presolve).
   Result run(Clock::time_point t0);
 
@@ -254,6 +233,7 @@ class Ipm {
 
   const Problem& p_;
   const Settings& s_;
+  detail::ConstraintOperator op_;  // A(·) and A*(·) of p_, compiled once
   detail::SchurAssembler assembler_;
   std::unique_ptr<SchurSolver> schur_solver_;
   SchurMatrix M_;
@@ -329,9 +309,9 @@ void Ipm::initial_point() {
 Residuals Ipm::residuals(const BlockMatrix& X, const Eigen::VectorXd& y,
                          const BlockMatrix& Z) const {
   Residuals r;
-  r.Rp = p_.b - apply_A(p_, X);
+  r.Rp = p_.b - op_.apply(X);
   BlockMatrix& Aty = ws_At_;
-  apply_At_into(p_, y, Aty);
+  op_.adjoint(y, Aty);
   r.Rd = C_;
   double xz = 0;
   for (std::size_t k = 0; k < p_.blocks.size(); ++k) {
@@ -350,32 +330,9 @@ Residuals Ipm::residuals(const BlockMatrix& X, const Eigen::VectorXd& y,
   // C − Z) the computed residual can be 0 while the same point evaluated in another order
   // misses by 4e-4: such a point must not be called optimal.
   constexpr double eps = std::numeric_limits<double>::epsilon();
-  Eigen::VectorXd ax_abs = Eigen::VectorXd::Zero(p_.num_constraints());
+  Eigen::VectorXd ax_abs;
   BlockMatrix& aty_abs = ws_abs_;
-  for (auto& B : aty_abs.blocks) B.setZero();
-  for (Index i = 0; i < p_.num_constraints(); ++i) {
-    const double yi = std::abs(y[i]);
-    for (const auto& part : p_.A[static_cast<std::size_t>(i)].parts) {
-      const auto b = static_cast<std::size_t>(part.block);
-      const bool diagonal = is_diag(b);
-      const auto& Xb = X.blocks[b];
-      auto& B = aty_abs.blocks[b];
-      for (std::size_t t = 0; t < part.value.size(); ++t) {
-        const double a = std::abs(part.value[t]);
-        const Index row = part.row[t];
-        const Index col = part.col[t];
-        if (diagonal) {
-          ax_abs[i] += a * std::abs(Xb(row, 0));
-          B(row, 0) += yi * a;
-        } else {
-          const double twice = row == col ? 1.0 : 2.0;
-          ax_abs[i] += twice * a * std::abs(Xb(row, col));
-          B(row, col) += yi * a;
-          if (row != col) B(col, row) += yi * a;
-        }
-      }
-    }
-  }
+  op_.absolute_sums(X, y, ax_abs, aty_abs);
   double cx_abs = 0;
   for (const auto& part : p_.C.parts) {
     const auto b = static_cast<std::size_t>(part.block);
@@ -559,13 +516,13 @@ void Ipm::direction(double target, const NewtonDirection* pred, NewtonDirection&
         second_order_term(k, *pred, second.blocks[k]);
       }
     }
-    rhs += apply_A(p_, second);
+    rhs += op_.apply(second);
   }
   d.dy = rhs;
   schur_solver_->solve(d.dy);
   refine(rhs, d.dy);
   BlockMatrix& Atdy = ws_At_;
-  apply_At_into(p_, d.dy, Atdy);
+  op_.adjoint(d.dy, Atdy);
   d.dZ = r_.Rd;
   if (d.dX.blocks.size() != p_.blocks.size()) d.dX = zeros(p_.blocks);
   const BlockMatrix& left = scale_left();
@@ -624,7 +581,7 @@ void Ipm::setup_operator_patterns() {
 
 Eigen::VectorXd Ipm::schur_operator(const Eigen::VectorXd& v) const {
   BlockMatrix& T = ws_At_;
-  apply_At_into(p_, v, T);
+  op_.adjoint(v, T);
   const BlockMatrix& left = scale_left();
   const BlockMatrix& right = scale_right();
   for (std::size_t k = 0; k < p_.blocks.size(); ++k) {
@@ -640,7 +597,7 @@ Eigen::VectorXd Ipm::schur_operator(const Eigen::VectorXd& v) const {
       T.blocks[k].swap(ws_sym_[k]);
     }
   }
-  return apply_A(p_, T);
+  return op_.apply(T);
 }
 
 void Ipm::refine(const Eigen::VectorXd& rhs, Eigen::VectorXd& dy) const {
@@ -1139,8 +1096,8 @@ Result Ipm::run(Clock::time_point t0) {
                     XRdW.blocks[b]);
       }
     }
-    AXRdW_ = apply_A(p_, XRdW);
-    AW_ = apply_A(p_, W_);
+    op_.apply(XRdW, AXRdW_);
+    op_.apply(W_, AW_);
 
     // Predictor (affine scaling, σ = 0).
     auto td = Clock::now();
