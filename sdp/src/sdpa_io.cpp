@@ -96,6 +96,23 @@ std::string quoted(std::string_view token) {
 /// Parses a whole token as a decimal integer (an optional '+' is accepted). Sets `overflow`
 /// when the token is an integer too large for long long.
 std::optional<long long> to_integer(std::string_view token, bool& overflow) {
+  // Fast path: 1 to 18 plain digits (every index of a real file), which cannot overflow.
+  if (!token.empty() && token.size() <= 18) {
+    long long fast = 0;
+    bool digits = true;
+    for (const char ch : token) {
+      const auto d = static_cast<unsigned>(static_cast<unsigned char>(ch) - '0');
+      if (d > 9) {
+        digits = false;
+        break;
+      }
+      fast = fast * 10 + static_cast<long long>(d);
+    }
+    if (digits) {
+      overflow = false;
+      return fast;
+    }
+  }
   if (token.size() > 1 && token[0] == '+' && token[1] != '-') token.remove_prefix(1);
   long long v = 0;
   const char* end = token.data() + token.size();

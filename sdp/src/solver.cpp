@@ -544,26 +544,47 @@ void Ipm::direction(double target, const NewtonDirection* pred, NewtonDirection&
 }
 
 void Ipm::setup_operator_patterns() {
+  // Only symmetric blocks of order ≥ 16 can take the sparse path. Their distinct upper-triangle
+  // positions, in (row, col) order: found with a marker array up to order kMarkerMaxOrder (no
+  // sort of every entry), by sort + unique above.
+  constexpr Index kMarkerMaxOrder = 2048;
   const std::size_t nb = p_.blocks.size();
   std::vector<std::vector<std::pair<Index, Index>>> upper(nb);
+  std::vector<std::vector<unsigned char>> marker(nb);
+  auto candidate = [&](std::size_t k) { return !is_diag(k) && p_.blocks[k].size >= 16; };
+  for (std::size_t k = 0; k < nb; ++k) {
+    const Index n = p_.blocks[k].size;
+    if (candidate(k) && n <= kMarkerMaxOrder) {
+      marker[k].assign(static_cast<std::size_t>(n * n), 0);
+    }
+  }
   for (const auto& A : p_.A) {
     for (const auto& part : A.parts) {
       const auto k = static_cast<std::size_t>(part.block);
-      if (is_diag(k)) continue;
+      if (!candidate(k)) continue;
+      const Index n = p_.blocks[k].size;
+      auto& mark = marker[k];
       for (std::size_t t = 0; t < part.value.size(); ++t) {
-        upper[k].emplace_back(std::min(part.row[t], part.col[t]), std::max(part.row[t], part.col[t]));
+        const Index r = std::min(part.row[t], part.col[t]);
+        const Index c = std::max(part.row[t], part.col[t]);
+        if (!mark.empty()) {
+          unsigned char& seen = mark[static_cast<std::size_t>(r + c * n)];
+          if (seen != 0) continue;
+          seen = 1;
+        }
+        upper[k].emplace_back(r, c);
       }
     }
   }
   op_pattern_.assign(nb, OperatorPattern{});
   for (std::size_t k = 0; k < nb; ++k) {
-    if (is_diag(k)) continue;
+    if (!candidate(k)) continue;
     auto& u = upper[k];
     std::sort(u.begin(), u.end());
     u.erase(std::unique(u.begin(), u.end()), u.end());
     const auto n = static_cast<double>(p_.blocks[k].size);
     const double full = 2.0 * static_cast<double>(u.size());
-    if (!(n >= 16 && full <= n * n / 16)) continue;
+    if (!(full <= n * n / 16)) continue;
     OperatorPattern& op = op_pattern_[k];
     op.sparse = true;
     for (const auto& [r, c] : u) {
