@@ -145,6 +145,11 @@ SchurAssembler::SchurAssembler(const Problem& problem, std::size_t table_bytes)
     for (const auto& e : A.parts) ++parts_per_block[static_cast<std::size_t>(e.block)];
   }
   for (std::size_t k = 0; k < plans_.size(); ++k) plans_[k].parts.reserve(parts_per_block[k]);
+  // position[v]: v's place in the support of the part being built (−1 between parts, −2 while
+  // v is only marked as used).
+  Index max_order = 0;
+  for (const auto& b : problem.blocks) max_order = std::max(max_order, b.size);
+  std::vector<Index> position(static_cast<std::size_t>(max_order), -1);
   for (Index i = 0; i < m_; ++i) {
     for (const auto& e : problem.A[static_cast<std::size_t>(i)].parts) {
       ConstraintPart part;
@@ -167,6 +172,7 @@ SchurAssembler::SchurAssembler(const Problem& problem, std::size_t table_bytes)
       part.uo1.reserve(e.value.size());
       part.uo2.reserve(e.value.size());
       part.uw.reserve(e.value.size());
+      const Index n = problem.blocks[static_cast<std::size_t>(e.block)].size;
       for (std::size_t t = 0; t < e.value.size(); ++t) {
         part.fr.push_back(e.row[t]);
         part.fc.push_back(e.col[t]);
@@ -176,22 +182,37 @@ SchurAssembler::SchurAssembler(const Problem& problem, std::size_t table_bytes)
           part.fc.push_back(e.row[t]);
           part.fv.push_back(e.value[t]);
         }
-        part.support.push_back(e.row[t]);
-        part.support.push_back(e.col[t]);
       }
-      std::sort(part.support.begin(), part.support.end());
-      part.support.erase(std::unique(part.support.begin(), part.support.end()),
-                         part.support.end());
-      auto local = [&](Index v) {
-        return static_cast<Index>(
-            std::lower_bound(part.support.begin(), part.support.end(), v) -
-            part.support.begin());
-      };
+      // K = the sorted distinct rows/columns: by marking and one scan of 0..n−1 when the part
+      // has at least n/16 entries, else by sorting its indices.
+      if (16 * full >= static_cast<std::size_t>(n)) {
+        for (std::size_t t = 0; t < e.value.size(); ++t) {
+          position[static_cast<std::size_t>(e.row[t])] = -2;
+          position[static_cast<std::size_t>(e.col[t])] = -2;
+        }
+        for (Index v = 0; v < n; ++v) {
+          if (position[static_cast<std::size_t>(v)] == -2) {
+            position[static_cast<std::size_t>(v)] = static_cast<Index>(part.support.size());
+            part.support.push_back(v);
+          }
+        }
+      } else {
+        for (std::size_t t = 0; t < e.value.size(); ++t) {
+          part.support.push_back(e.row[t]);
+          part.support.push_back(e.col[t]);
+        }
+        std::sort(part.support.begin(), part.support.end());
+        part.support.erase(std::unique(part.support.begin(), part.support.end()),
+                           part.support.end());
+        for (std::size_t q = 0; q < part.support.size(); ++q) {
+          position[static_cast<std::size_t>(part.support[q])] = static_cast<Index>(q);
+        }
+      }
       for (std::size_t t = 0; t < part.fr.size(); ++t) {
-        part.fr_local.push_back(local(part.fr[t]));
-        part.fc_local.push_back(local(part.fc[t]));
+        part.fr_local.push_back(position[static_cast<std::size_t>(part.fr[t])]);
+        part.fc_local.push_back(position[static_cast<std::size_t>(part.fc[t])]);
       }
-      const Index n = problem.blocks[static_cast<std::size_t>(e.block)].size;
+      for (const Index v : part.support) position[static_cast<std::size_t>(v)] = -1;
       for (std::size_t t = 0; t < e.value.size(); ++t) {
         const Index r = e.row[t];
         const Index c = e.col[t];
