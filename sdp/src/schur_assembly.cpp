@@ -184,7 +184,7 @@ SchurAssembler::SchurAssembler(const Problem& problem, std::size_t table_bytes)
         }
       }
       // K = the sorted distinct rows/columns: by marking and one scan of 0..n−1 when the part
-      // has at least n/16 entries, else by sorting its indices.
+      // is not tiny against n (16·2·entries ≥ n), else by sorting its indices.
       if (16 * full >= static_cast<std::size_t>(n)) {
         for (std::size_t t = 0; t < e.value.size(); ++t) {
           position[static_cast<std::size_t>(e.row[t])] = -2;

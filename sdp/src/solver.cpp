@@ -545,17 +545,19 @@ void Ipm::direction(double target, const NewtonDirection* pred, NewtonDirection&
 
 void Ipm::setup_operator_patterns() {
   // Only symmetric blocks of order ≥ 16 can take the sparse path. Their distinct upper-triangle
-  // positions, in (row, col) order: found with a marker array up to order kMarkerMaxOrder (no
-  // sort of every entry), by sort + unique above.
-  constexpr Index kMarkerMaxOrder = 2048;
+  // positions, in (row, col) order: found with a marker array of n² bytes per block while all
+  // of them together stay within kMarkerBytes (no sort of every entry), else by sort + unique.
+  constexpr std::size_t kMarkerBytes = std::size_t{16} << 20;
   const std::size_t nb = p_.blocks.size();
   std::vector<std::vector<std::pair<Index, Index>>> upper(nb);
   std::vector<std::vector<unsigned char>> marker(nb);
   auto candidate = [&](std::size_t k) { return !is_diag(k) && p_.blocks[k].size >= 16; };
+  std::size_t marker_bytes = 0;
   for (std::size_t k = 0; k < nb; ++k) {
-    const Index n = p_.blocks[k].size;
-    if (candidate(k) && n <= kMarkerMaxOrder) {
-      marker[k].assign(static_cast<std::size_t>(n * n), 0);
+    const auto n = static_cast<std::size_t>(p_.blocks[k].size);
+    if (candidate(k) && marker_bytes + n * n <= kMarkerBytes) {
+      marker[k].assign(n * n, 0);
+      marker_bytes += n * n;
     }
   }
   for (const auto& A : p_.A) {
