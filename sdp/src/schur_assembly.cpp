@@ -408,8 +408,8 @@ void form_Tt(const ConstraintPart& pa, const Eigen::MatrixXd& W, Eigen::MatrixXd
 using Lanes = Eigen::Array<double, kLanes, 1>;
 
 // F1 for part a: F = X[:,K] · (A_a W)[K,:] (dense n×n), K = the support of A_a.
-inline void f1_product(const BlockPlan& plan, const ConstraintPart& pa, const Eigen::MatrixXd& X,
-                const Eigen::MatrixXd& W, AssemblyWork& work) {
+inline void f1_product(const BlockPlan& plan, const ConstraintPart& pa,
+                       const Eigen::MatrixXd& X, const Eigen::MatrixXd& W, AssemblyWork& work) {
   const auto k = static_cast<Index>(pa.support.size());
   form_Tt(pa, W, work.Tt);
   if (pa.full_support) {
