@@ -19,7 +19,8 @@ endfunction()
 delaylmi_layer_tests(sdp fast sdp)
 # cholmod_metis_test.cpp calls CHOLMOD itself (its METIS ordering, external/metis_on_demand.cpp).
 target_link_libraries(sdp_tests PRIVATE CHOLMOD::CHOLMOD)
-# schur_assembly_test.cpp and constraint_operator_test.cpp check solver internals (sdp/src).
+# schur_assembly_test.cpp, constraint_operator_test.cpp, double_double_test.cpp and
+# extended_newton_test.cpp check solver internals (sdp/src).
 target_include_directories(sdp_tests PRIVATE ${PROJECT_SOURCE_DIR}/sdp/src)
 delaylmi_layer_tests(sdp_slow slow sdp)
 if(TARGET lmi)

@@ -24,6 +24,7 @@ struct SolveOptions {
   std::string schur = "auto";
   std::string direction = "hkm";
   int threads = 1;
+  double extended_max_work = sdp::Settings{}.extended_max_work;
   bool quiet = false;
 };
 
@@ -46,6 +47,7 @@ int run_solve(const SolveOptions& o) {
                           : o.schur == "cholmod" ? sdp::SchurSolverKind::kCholmod
                                                  : sdp::SchurSolverKind::kAuto;
   settings.direction = o.direction == "nt" ? sdp::Direction::kNt : sdp::Direction::kHkm;
+  settings.extended_max_work = o.extended_max_work;
   // The log is in the file's (SDPA) convention: SDPA-P objective cᵀx = −bᵀy, SDPA-D
   // objective <F0,Y> = −<C,X>; SDPA-P infeasibility = internal dual infeasibility.
   if (!o.quiet) {
@@ -74,6 +76,11 @@ int run_solve(const SolveOptions& o) {
                "backend {}\n",
                result.info.iterations, result.info.solve_seconds, result.info.schur_seconds,
                result.info.factor_seconds, result.info.schur_backend);
+    if (result.info.extended_iterations > 0) {
+      fmt::print("end game: {} iterations with the Newton system in double-double (from the best "
+                 "iterate on, after the double one stalled)\n",
+                 result.info.extended_iterations);
+    }
   }
   if (!o.json.empty()) {
     const auto& d = result.info.dimacs;
@@ -97,6 +104,7 @@ int run_solve(const SolveOptions& o) {
         {"direction", o.direction},
         {"schur_backend", result.info.schur_backend},
         {"schur_shifts", result.info.schur_shifts},
+        {"extended_iterations", result.info.extended_iterations},
         {"message", result.info.message},
         {"dimacs", {d.err1, d.err2, d.err3, d.err4, d.err5, d.err6}},
         {"convention", "SDPA: primal = min c'x s.t. sum x_i F_i - F_0 >= 0"},
@@ -139,6 +147,11 @@ void register_sdp(CLI::App& app) {
   solve->add_option("--threads", o->threads,
                     "BLAS threads (0: OPENBLAS_NUM_THREADS, else one per CPU)")
       ->check(CLI::Range(0, 1024));
+  solve->add_option("--extended-max-work", o->extended_max_work,
+                    "Largest estimated operation count per iteration of the double-double "
+                    "Newton system the end game may switch to when it stalls (0: never)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   solve->add_flag("--quiet", o->quiet, "No iteration log");
   solve->callback([o] {
     const int code = run_solve(*o);

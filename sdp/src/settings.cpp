@@ -43,6 +43,12 @@ void Settings::validate() const {
         "Settings::max_step_fraction = {}: expected a value in (0, 1) (0.95 works well)",
         max_step_fraction));
   }
+  if (!(extended_max_work >= 0)) {
+    throw InvalidInput(fmt::format(
+        "Settings::extended_max_work = {}: expected ≥ 0 (0 disables the double-double "
+        "end game; 2e8 is the default)",
+        extended_max_work));
+  }
 }
 
 }  // namespace delaylmi::sdp

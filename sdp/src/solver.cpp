@@ -32,6 +32,7 @@
 #include <fmt/core.h>
 
 #include "constraint_operator.hpp"
+#include "extended_newton.hpp"
 #include "presolve_equalities.hpp"
 #include "schur_assembly.hpp"
 
@@ -48,6 +49,10 @@ constexpr int kStallIterations = 10;  // iterations without progress (see run())
 // steps fall to 1e-2…1e-4 from iteration 2 while <C,X> grows), and the Farkas SDPs of solve()
 // decide sooner.
 constexpr int kStuckIterations = 4;
+// Iterations without progress near the optimum (best measure below kExtendedMeasure) after
+// which the Newton system is solved in double-double (Settings::extended_max_work).
+constexpr int kExtendedAfter = 3;
+constexpr double kExtendedMeasure = 1e3;
 constexpr double kShortStep = 0.1;
 // A candidate Farkas ray X/(−<C,X>) is projected onto A(X) = 0 when its violation is within
 // this factor of tol_infeas (dual_infeasibility_certificate).
@@ -236,6 +241,8 @@ class Ipm {
   detail::ConstraintOperator op_;  // A(·) and A*(·) of p_, compiled once
   detail::SchurAssembler assembler_;
   std::unique_ptr<SchurSolver> schur_solver_;
+  std::optional<detail::ExtendedNewton> extended_;  // engaged once the end game switched to it
+  bool extended_factored_ = false;  // this iteration's M is factored in double-double
   SchurMatrix M_;
   bool shifted_before_ = false;  // some M needed a diagonal shift: factor copies of M from now
   std::unique_ptr<SchurSolver> gram_solver_;  // factor of G = [<A_i, A_j>]
@@ -517,6 +524,11 @@ void Ipm::direction(double target, const NewtonDirection* pred, NewtonDirection&
       }
     }
     rhs += op_.apply(second);
+  }
+  if (extended_factored_) {
+    extended_->solve(scale_left(), scale_right(), W_, X_, r_.Rd,
+                     pred != nullptr ? &second : nullptr, target, d.dy, d.dX, d.dZ);
+    return;
   }
   d.dy = rhs;
   schur_solver_->solve(d.dy);
@@ -1020,6 +1032,7 @@ Result Ipm::run(Clock::time_point t0) {
   double progress_mu = kInf;
   int since_best = 0;
   int short_steps = 0;  // consecutive iterations with both step lengths below kShortStep
+  bool extended_tried = false;  // the switch to the double-double system was considered
   for (int k = 0;; ++k) {
     iterations_ = k;
     r_ = residuals(X_, y_, Z_);
@@ -1044,7 +1057,24 @@ Result Ipm::run(Clock::time_point t0) {
       best_merit = std::min(best_merit, best_measure_);
       progress_mu = std::min(progress_mu, r_.mu);
       since_best = 0;
-    } else if (++since_best > kStallIterations) {
+    } else if (++since_best >= kExtendedAfter && !extended_tried &&
+               best_measure_ < kExtendedMeasure && s_.extended_max_work > 0) {
+      // Stalled near the optimum: typically the defect of the double-precision Newton system
+      // (see extended_newton.hpp). Go on from the best iterate with the system in
+      // double-double if that is affordable; else the stall rules below decide as before.
+      extended_tried = true;
+      detail::ExtendedNewton ext(p_);
+      if (ext.estimated_work() <= s_.extended_max_work) {
+        extended_.emplace(std::move(ext));
+        record(k, 0, 0, 0);
+        restore_best();
+        since_best = 0;
+        progress_mu = kInf;
+        short_steps = 0;
+        continue;
+      }
+    }
+    if (since_best > kStallIterations) {
       record(k, 0, 0, 0);
       return finish_best(k, fmt::format("stalled: no progress in {} iterations",
                                         kStallIterations));
@@ -1105,6 +1135,12 @@ Result Ipm::run(Clock::time_point t0) {
       record(k, 0, 0, 0);
       return finish_best(k,
                     "Schur complement factorisation failed: " + fr.message);
+    }
+    if (extended_) {
+      // The double factor stays for when M is not positive definite in double-double.
+      const auto tx = Clock::now();
+      extended_factored_ = extended_->factor(scale_left(), scale_right());
+      info_.factor_seconds += seconds_since(tx);
     }
     // Per-iteration constants of the right-hand side.
     BlockMatrix& XRdW = ws_At_;
@@ -1209,6 +1245,7 @@ Result Ipm::run(Clock::time_point t0) {
                     "no step keeps X and Z positive definite");
     }
     record(k, ap_taken, ad_taken, sigma);
+    if (extended_factored_) ++info_.extended_iterations;
     last_ap_ = ap_taken;
     last_ad_ = ad_taken;
     short_steps = std::max(ap_taken, ad_taken) < kShortStep ? short_steps + 1 : 0;

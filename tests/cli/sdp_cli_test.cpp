@@ -67,6 +67,24 @@ TEST(SdpCliTest, DirectionOptionSelectsTheNewtonDirection) {
   EXPECT_EQ(run("sdp solve " + data("theta1.dat-s").string() + " --direction xy"), 2);
 }
 
+TEST(SdpCliTest, ExtendedMaxWorkControlsTheDoubleDoubleEndGame) {
+  // hinf1 stalls at a relative gap of 1e-6 with the Newton system in double; the double-double
+  // end game (default budget) certifies it. Budget 0: the old honest failure (exit 1).
+  const auto on = scratch("hinf1_on.json");
+  const auto off = scratch("hinf1_off.json");
+  const std::string file = data("hinf1.dat-s").string();
+  ASSERT_EQ(run("sdp solve " + file + " --quiet --json " + on.string()), 0);
+  ASSERT_EQ(run("sdp solve " + file + " --quiet --extended-max-work 0 --json " + off.string()), 1);
+  const auto jon = read_json(on);
+  const auto joff = read_json(off);
+  EXPECT_EQ(jon["status"], "optimal");
+  EXPECT_GT(jon["extended_iterations"].get<int>(), 0);
+  EXPECT_NEAR(jon["primal_objective"].get<double>(), 2.0326, 5e-5 * 2.0326);
+  EXPECT_EQ(joff["status"], "numerical_problems");
+  EXPECT_EQ(joff["extended_iterations"].get<int>(), 0);
+  EXPECT_EQ(run("sdp solve " + file + " --extended-max-work -1"), 2);
+}
+
 TEST(SdpCliTest, CertifiedInfeasibleIsSuccessInTheFileConvention) {
   const auto out = scratch("infp1.json");
   ASSERT_EQ(run("sdp solve " + data("infp1.dat-s").string() + " --quiet --json " + out.string()),

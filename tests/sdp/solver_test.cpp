@@ -244,6 +244,14 @@ TEST(SolverTest, InvalidInputIsReportedNotThrown) {
   r = sdp::solve(planted.problem, bad_direction);
   EXPECT_EQ(r.status, sdp::Status::kInvalidInput);
   EXPECT_THAT(r.info.message, testing::HasSubstr("direction"));
+
+  for (const double w : {-1.0, std::numeric_limits<double>::quiet_NaN()}) {
+    sdp::Settings bad_budget;
+    bad_budget.extended_max_work = w;
+    r = sdp::solve(planted.problem, bad_budget);
+    EXPECT_EQ(r.status, sdp::Status::kInvalidInput);
+    EXPECT_THAT(r.info.message, testing::HasSubstr("extended_max_work"));
+  }
 }
 
 TEST(SolverTest, IterationLimitIsNotOptimal) {

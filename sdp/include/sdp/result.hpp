@@ -49,6 +49,7 @@ struct Info {
   double step_seconds = 0;       // step lengths to the boundary (eigenvalues)
   std::string schur_backend;     // "dense-llt" or "cholmod"; and why
   int schur_shifts = 0;          // diagonal shifts applied to M (near-singular M)
+  int extended_iterations = 0;   // iterations whose Newton system was solved in double-double
   std::string message;           // human-readable reason for the status
 };
 
