@@ -77,8 +77,8 @@ int run_solve(const SolveOptions& o) {
                result.info.iterations, result.info.solve_seconds, result.info.schur_seconds,
                result.info.factor_seconds, result.info.schur_backend);
     if (result.info.extended_iterations > 0) {
-      fmt::print("end game: {} iterations with the Newton system in double-double (from the best "
-                 "iterate on, after the double one stalled)\n",
+      fmt::print("end game: {} iterations with the Newton system in double-double and the NT "
+                 "direction (from the best iterate on, after the double one stalled)\n",
                  result.info.extended_iterations);
     }
   }
@@ -149,7 +149,8 @@ void register_sdp(CLI::App& app) {
       ->check(CLI::Range(0, 1024));
   solve->add_option("--extended-max-work", o->extended_max_work,
                     "Largest estimated operation count per iteration of the double-double "
-                    "Newton system the end game may switch to when it stalls (0: never)")
+                    "Newton system (NT direction) the end game may switch to when it stalls "
+                    "(0: never)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   solve->add_flag("--quiet", o->quiet, "No iteration log");

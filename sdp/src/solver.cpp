@@ -190,6 +190,8 @@ class Ipm {
     return p_.blocks[k].kind == BlockKind::kDiagonal;
   }
   void initial_point();
+  /// From now on the NT direction (its scaling computed by factor_cones; workspaces sized).
+  void enable_nt();
   [[nodiscard]] Residuals residuals(const BlockMatrix& X, const Eigen::VectorXd& y,
                                     const BlockMatrix& Z) const;
   /// max(gap/tol, pinf/tol, dinf/tol): ≤ 1 iff optimal to tolerance.
@@ -286,6 +288,18 @@ class Ipm {
   // Per block: the sparse path of schur_operator (set up in run()).
   mutable std::vector<OperatorPattern> op_pattern_;
 };
+
+void Ipm::enable_nt() {
+  if (nt_) return;
+  nt_ = true;
+  nt_W_ = zeros(p_.blocks);
+  nt_G_.resize(p_.blocks.size());
+  nt_Ginv_.resize(p_.blocks.size());
+  nt_d_.resize(p_.blocks.size());
+  nt_eig_.resize(p_.blocks.size());
+  nt_ws1_.resize(p_.blocks.size());
+  nt_ws2_.resize(p_.blocks.size());
+}
 
 void Ipm::initial_point() {
   // CSDP's default starting point (Borchers 1999, initsoln): X = 10αI, Z = 10βI, y = 0 with
@@ -1014,16 +1028,7 @@ Result Ipm::run(Clock::time_point t0) {
   ws_sym_.resize(p_.blocks.size());
   setup_operator_patterns();
   W_ = zeros(p_.blocks);
-  nt_ = s_.direction == sdp::Direction::kNt;
-  if (nt_) {
-    nt_W_ = zeros(p_.blocks);
-    nt_G_.resize(p_.blocks.size());
-    nt_Ginv_.resize(p_.blocks.size());
-    nt_d_.resize(p_.blocks.size());
-    nt_eig_.resize(p_.blocks.size());
-    nt_ws1_.resize(p_.blocks.size());
-    nt_ws2_.resize(p_.blocks.size());
-  }
+  if (s_.direction == sdp::Direction::kNt) enable_nt();
   initial_point();
 
   NewtonDirection pred, corr;
@@ -1066,6 +1071,10 @@ Result Ipm::run(Clock::time_point t0) {
       detail::ExtendedNewton ext(p_);
       if (ext.estimated_work() <= s_.extended_max_work) {
         extended_.emplace(std::move(ext));
+        // And with the NT direction: HKM's iterates on qap8 keep stalling there with steps of
+        // 0.1–0.6 even with the exact system; NT's symmetric scaling converges (SDP_RESULTS.md,
+        // session 12).
+        enable_nt();
         record(k, 0, 0, 0);
         restore_best();
         since_best = 0;

@@ -37,8 +37,8 @@ struct Settings {
   /// End game in double-double arithmetic: once the method stops making progress near the
   /// optimum (the best iterate within 1000× the tolerances), the Newton system is assembled,
   /// factored and solved in double-double (≈ 106 bits; sdp/src/extended_newton.hpp) from the
-  /// best iterate on — if its estimated operation count per iteration is at most this.
-  /// 0 disables it.
+  /// best iterate on, with the NT direction — if its estimated operation count per iteration
+  /// is at most this. 0 disables it.
   double extended_max_work = 2e8;
   /// Called once per iteration with the iteration log line (the library never prints).
   std::function<void(const IterationRecord&)> on_iteration;
