@@ -526,7 +526,6 @@ void Ipm::second_order_term(std::size_t k, const NewtonDirection& pred, Eigen::M
 void Ipm::direction(double target, const NewtonDirection* pred, NewtonDirection& d) {
   // Right-hand side of M dy = b − target·A(W) + A(X Rd W) + A(dXp dZp W) with W = Z⁻¹ (HKM;
   // NT: A(W Rd W) and A(G K Gᵀ) with the NT scaling W, see the file comment).
-  Eigen::VectorXd rhs = p_.b - target * AW_ + AXRdW_;
   BlockMatrix& second = ws_second_;  // sym(dXp dZp W) or G K Gᵀ, corrector only
   if (pred != nullptr) {
     for (std::size_t k = 0; k < p_.blocks.size(); ++k) {
@@ -537,13 +536,14 @@ void Ipm::direction(double target, const NewtonDirection* pred, NewtonDirection&
         second_order_term(k, *pred, second.blocks[k]);
       }
     }
-    rhs += op_.apply(second);
   }
-  if (extended_factored_) {
+  if (extended_factored_) {  // the whole system in double-double (extended_newton.hpp)
     extended_->solve(scale_left(), scale_right(), W_, X_, r_.Rd,
                      pred != nullptr ? &second : nullptr, target, d.dy, d.dX, d.dZ);
     return;
   }
+  Eigen::VectorXd rhs = p_.b - target * AW_ + AXRdW_;
+  if (pred != nullptr) rhs += op_.apply(second);
   d.dy = rhs;
   schur_solver_->solve(d.dy);
   refine(rhs, d.dy);
