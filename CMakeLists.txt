@@ -22,6 +22,16 @@ if(DELAYLMI_SANITIZE)
   string(REPLACE "-DNDEBUG" "" CMAKE_CXX_FLAGS_RELWITHDEBINFO "${CMAKE_CXX_FLAGS_RELWITHDEBINFO}")
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # Compile time (CI has 2 cores; the -O2 -g sanitizer build took ≈ 60 of its 90 minutes):
+  # line tables only (-g1) still give file:line in every sanitizer stack trace, and the code
+  # that only drives the libraries — tests, the CLI, the benchmarks — is compiled at -O1
+  # (DELAYLMI_LIGHT_OPTIMIZATION, added to those targets). The libraries keep -O2: the tests'
+  # run time is spent there. Measured per file: -g → -g1 −25 %, -O2 -g → -O1 -g1 −50 %.
+  string(REGEX REPLACE "(^| )-g( |$)" "\\1-g1\\2" CMAKE_CXX_FLAGS_RELWITHDEBINFO
+    "${CMAKE_CXX_FLAGS_RELWITHDEBINFO}")
+  set(DELAYLMI_LIGHT_OPTIMIZATION -O1)
+else()
+  set(DELAYLMI_LIGHT_OPTIMIZATION "")
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

@@ -4,6 +4,7 @@ file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_benchmar
 foreach(src ${bench_sources})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
+  target_compile_options(${name} PRIVATE ${DELAYLMI_LIGHT_OPTIMIZATION})
   target_link_libraries(${name} PRIVATE sdp analysis benchmark::benchmark delaylmi::fmt delaylmi_warnings)
   if(TARGET lmi)
     target_link_libraries(${name} PRIVATE lmi)

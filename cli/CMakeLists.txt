@@ -1,6 +1,7 @@
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/commands/*.cpp)
 add_executable(delaylmi ${cli_sources})
 target_include_directories(delaylmi PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(delaylmi PRIVATE ${DELAYLMI_LIGHT_OPTIMIZATION})
 target_link_libraries(delaylmi PRIVATE sdp analysis problems CLI11::CLI11 delaylmi::fmt nlohmann_json::nlohmann_json
   delaylmi::toml delaylmi_warnings)
 if(TARGET lmi)

@@ -8,6 +8,7 @@ function(delaylmi_layer_tests layer label)
   endif()
   add_executable(${layer}_tests ${sources})
   target_include_directories(${layer}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_options(${layer}_tests PRIVATE ${DELAYLMI_LIGHT_OPTIMIZATION})
   target_link_libraries(${layer}_tests PRIVATE ${ARGN} GTest::gtest GTest::gtest_main GTest::gmock
     delaylmi::fmt delaylmi_warnings)
   target_compile_definitions(${layer}_tests PRIVATE
