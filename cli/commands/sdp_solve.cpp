@@ -80,6 +80,10 @@ int run_solve(const SolveOptions& o) {
       fmt::print("end game: {} iterations with the Newton system in double-double and the NT "
                  "direction (from the best iterate on, after the double one stalled)\n",
                  result.info.extended_iterations);
+    } else if (result.info.extended_work > settings.extended_max_work) {
+      fmt::print("end game not taken: one iteration in double-double would cost ≈ {:.2g} "
+                 "operations, over --extended-max-work {:.2g}\n",
+                 result.info.extended_work, settings.extended_max_work);
     }
   }
   if (!o.json.empty()) {
@@ -105,6 +109,7 @@ int run_solve(const SolveOptions& o) {
         {"schur_backend", result.info.schur_backend},
         {"schur_shifts", result.info.schur_shifts},
         {"extended_iterations", result.info.extended_iterations},
+        {"extended_work", result.info.extended_work},
         {"message", result.info.message},
         {"dimacs", {d.err1, d.err2, d.err3, d.err4, d.err5, d.err6}},
         {"convention", "SDPA: primal = min c'x s.t. sum x_i F_i - F_0 >= 0"},

@@ -54,7 +54,20 @@ int run(const std::string& command) {
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
 
-std::string quote(const fs::path& p) { return "'" + p.string() + "'"; }
+/// p in single quotes for the shell (a quote inside becomes '\''). Built by appending: GCC 12
+/// warns (-Wrestrict, a false positive) on "'" + std::string at -O3.
+std::string quote(const fs::path& p) {
+  std::string out(1, '\'');
+  for (const char ch : p.string()) {
+    if (ch == '\'') {
+      out += "'\\''";
+    } else {
+      out += ch;
+    }
+  }
+  out += '\'';
+  return out;
+}
 
 std::optional<Eigen::VectorXd> read_vector_line(const std::string& line, Index m) {
   std::istringstream in(line);

@@ -3,67 +3,199 @@
 #include <algorithm>
 #include <cstddef>
 
+// The kernels below (the bodies of factor() and solve()) are compiled twice on x86-64 with GCC
+// or Clang: for baseline x86-64, and — chosen at run time when the CPU has them — with AVX2
+// and FMA. In the baseline build every double-double product's std::fma is a call into libm
+// and nothing is vectorised; with FMA it is one instruction, and the column loops (stored as
+// separate high and low arrays) run four entries at a time. Both give the same numbers: fma is
+// exactly rounded either way, this file is compiled with -ffp-contract=off (sdp/CMakeLists.txt)
+// and vectorising these element-wise loops reorders no operation.
+#if (defined(__GNUC__) || defined(__clang__)) && defined(__x86_64__)
+#define DELAYLMI_EXTENDED_FMA_CLONE 1
+#endif
+
 namespace delaylmi::sdp::detail {
 namespace {
 
-/// Dense column-major double-double matrix (diagonal blocks: one column).
+using Part = ExtendedNewton::Part;
+
+/// Dense column-major double-double matrix as two arrays (high and low parts); diagonal
+/// blocks: one column.
 struct DDMat {
   Index rows = 0, cols = 0;
-  std::vector<DD> v;
-  DDMat() = default;
-  DDMat(Index r, Index c) : rows(r), cols(c), v(static_cast<std::size_t>(r * c)) {}
-  DD& operator()(Index i, Index j) { return v[static_cast<std::size_t>(i + j * rows)]; }
-  [[nodiscard]] const DD& operator()(Index i, Index j) const {
-    return v[static_cast<std::size_t>(i + j * rows)];
+  std::vector<double> hi, lo;
+  void reset(Index r, Index c) {
+    rows = r;
+    cols = c;
+    const auto size = static_cast<std::size_t>(r * c);
+    hi.assign(size, 0.0);
+    lo.assign(size, 0.0);
   }
+  [[nodiscard]] std::size_t at(Index i, Index j) const {
+    return static_cast<std::size_t>(i + j * rows);
+  }
+  [[nodiscard]] DD get(Index i, Index j) const { return {hi[at(i, j)], lo[at(i, j)]}; }
+  void set(Index i, Index j, const DD& v) {
+    hi[at(i, j)] = v.hi;
+    lo[at(i, j)] = v.lo;
+  }
+  void add(Index i, Index j, const DD& v) { set(i, j, get(i, j) + v); }
 };
 
-/// out := L S R for a symmetric block (L, R double; S given by s(i, j)), unsymmetrised;
-/// l·s·r for a diagonal block. tmp: workspace.
-template <class Entry>
-void lsr(const Eigen::MatrixXd& L, Entry s, const Eigen::MatrixXd& R, DDMat& tmp, DDMat& out) {
+/// y[i] += u·x[i] (u double-double, x double), n entries.
+inline void add_scaled(Index n, const DD& u, const double* __restrict x, double* __restrict yh,
+                       double* __restrict yl) {
+  for (Index i = 0; i < n; ++i) {
+    const DD r = DD(yh[i], yl[i]) + u * x[i];
+    yh[i] = r.hi;
+    yl[i] = r.lo;
+  }
+}
+
+/// y[i] += x[i]·d (x double-double, d double), n entries.
+inline void add_scaled(Index n, const double* __restrict xh, const double* __restrict xl,
+                       double d, double* __restrict yh, double* __restrict yl) {
+  for (Index i = 0; i < n; ++i) {
+    const DD r = DD(yh[i], yl[i]) + DD(xh[i], xl[i]) * d;
+    yh[i] = r.hi;
+    yl[i] = r.lo;
+  }
+}
+
+/// y[i] += a·x[i] exactly rounded to double-double (a, x double), n entries.
+inline void add_exact_products(Index n, double a, const double* __restrict x,
+                               double* __restrict yh, double* __restrict yl) {
+  for (Index i = 0; i < n; ++i) {
+    const DD r = DD(yh[i], yl[i]) + two_prod(a, x[i]);
+    yh[i] = r.hi;
+    yl[i] = r.lo;
+  }
+}
+
+/// y[i] −= x[i]·f (x, f double-double), n entries.
+inline void sub_scaled(Index n, const double* __restrict xh, const double* __restrict xl,
+                       const DD& f, double* __restrict yh, double* __restrict yl) {
+  for (Index i = 0; i < n; ++i) {
+    const DD r = DD(yh[i], yl[i]) - DD(xh[i], xl[i]) * f;
+    yh[i] = r.hi;
+    yl[i] = r.lo;
+  }
+}
+
+/// y[i] −= Σ_t x_t[i]·f_t (t = 0, 1, … in this order; x_t, f_t double-double), n entries: the
+/// updates of a column by a panel of the Cholesky factor, with y in registers while the panel's
+/// columns are read (the same operations as that many sub_scaled(), a fraction of the stores).
+inline void sub_panel(Index n, std::size_t count, const double* const* xh,
+                      const double* const* xl, const DD* f, double* __restrict yh,
+                      double* __restrict yl) {
+  constexpr Index kWidth = 8;
+  Index i = 0;
+  for (; i + kWidth <= n; i += kWidth) {
+    double h[kWidth], l[kWidth];
+    for (Index w = 0; w < kWidth; ++w) {
+      h[w] = yh[i + w];
+      l[w] = yl[i + w];
+    }
+    for (std::size_t t = 0; t < count; ++t) {
+      const double* __restrict ph = xh[t] + i;
+      const double* __restrict pl = xl[t] + i;
+      const DD ft = f[t];
+      for (Index w = 0; w < kWidth; ++w) {
+        const DD r = DD(h[w], l[w]) - DD(ph[w], pl[w]) * ft;
+        h[w] = r.hi;
+        l[w] = r.lo;
+      }
+    }
+    for (Index w = 0; w < kWidth; ++w) {
+      yh[i + w] = h[w];
+      yl[i + w] = l[w];
+    }
+  }
+  for (; i < n; ++i) {
+    DD y(yh[i], yl[i]);
+    for (std::size_t t = 0; t < count; ++t) y = y - DD(xh[t][i], xl[t][i]) * f[t];
+    yh[i] = y.hi;
+    yl[i] = y.lo;
+  }
+}
+
+/// out := L S R for a symmetric block (L, R double), unsymmetrised; l·s·r for a diagonal
+/// block. tmp: workspace.
+inline void lsr(const Eigen::MatrixXd& L, const DDMat& S, const Eigen::MatrixXd& R, DDMat& tmp,
+                DDMat& out) {
   const Index n = L.rows();
-  out = DDMat(n, L.cols());
+  out.reset(n, L.cols());
   if (L.cols() == 1) {
-    for (Index i = 0; i < n; ++i) out(i, 0) = s(i, 0) * L(i, 0) * R(i, 0);
+    for (Index i = 0; i < n; ++i) out.set(i, 0, S.get(i, 0) * L(i, 0) * R(i, 0));
     return;
   }
-  tmp = DDMat(n, n);  // S R
+  tmp.reset(n, n);  // S R
   for (Index j = 0; j < n; ++j) {
     for (Index k = 0; k < n; ++k) {
       const double r = R(k, j);
       if (r == 0) continue;
-      for (Index i = 0; i < n; ++i) tmp(i, j) += s(i, k) * r;
+      add_scaled(n, &S.hi[S.at(0, k)], &S.lo[S.at(0, k)], r, &tmp.hi[tmp.at(0, j)],
+                 &tmp.lo[tmp.at(0, j)]);
     }
   }
   for (Index j = 0; j < n; ++j) {  // L (S R)
     for (Index k = 0; k < n; ++k) {
-      const DD t = tmp(k, j);
+      const DD t = tmp.get(k, j);
       if (t == 0) continue;
-      for (Index i = 0; i < n; ++i) out(i, j) += t * L(i, k);
+      add_scaled(n, t, &L(0, k), &out.hi[out.at(0, j)], &out.lo[out.at(0, j)]);
     }
   }
 }
 
 /// <A, V> over A's upper-triangle entries (a part), V a symmetric block read on both
 /// triangles (so that <A, V> = <A, sym(V)>) or a diagonal block's column.
-template <class Part>
-DD inner(const Part& q, const DDMat& V) {
+inline DD inner(const Part& q, const DDMat& V) {
   DD s;
   if (V.cols == 1) {
-    for (std::size_t t = 0; t < q.value.size(); ++t) s += V(q.row[t], 0) * q.value[t];
+    for (std::size_t t = 0; t < q.value.size(); ++t) s += V.get(q.row[t], 0) * q.value[t];
     return s;
   }
   for (std::size_t t = 0; t < q.value.size(); ++t) {
     const Index r = q.row[t], c = q.col[t];
-    s += (r == c ? V(r, c) : V(r, c) + V(c, r)) * q.value[t];
+    s += (r == c ? V.get(r, c) : V.get(r, c) + V.get(c, r)) * q.value[t];
   }
   return s;
 }
 
+/// inner(q[w], V) for w < kChains consecutive parts, their sums interleaved: each a chain of
+/// dependent double-double additions (the same operations in the same order as inner()),
+/// which the processor then overlaps.
+constexpr std::size_t kChains = 4;
+inline void inner_interleaved(const Part* q, const DDMat& V, DD* out) {
+  const bool diag = V.cols == 1;
+  auto term = [&](const Part& part, std::size_t t) {
+    const Index r = part.row[t], c = part.col[t];
+    const DD v = diag ? V.get(r, 0) : (r == c ? V.get(r, c) : V.get(r, c) + V.get(c, r));
+    return v * part.value[t];
+  };
+  // Four named sums (kept in registers) over the entries all four parts have, then the rest.
+  static_assert(kChains == 4);
+  const std::size_t common = std::min(std::min(q[0].value.size(), q[1].value.size()),
+                                      std::min(q[2].value.size(), q[3].value.size()));
+  DD s0, s1, s2, s3;
+  for (std::size_t t = 0; t < common; ++t) {
+    s0 += term(q[0], t);
+    s1 += term(q[1], t);
+    s2 += term(q[2], t);
+    s3 += term(q[3], t);
+  }
+  for (std::size_t t = common; t < q[0].value.size(); ++t) s0 += term(q[0], t);
+  for (std::size_t t = common; t < q[1].value.size(); ++t) s1 += term(q[1], t);
+  for (std::size_t t = common; t < q[2].value.size(); ++t) s2 += term(q[2], t);
+  for (std::size_t t = common; t < q[3].value.size(); ++t) s3 += term(q[3], t);
+  out[0] = s0;
+  out[1] = s1;
+  out[2] = s2;
+  out[3] = s3;
+}
+
 /// The same for a double matrix V (exact products).
-template <class Part>
-DD inner(const Part& q, const Eigen::MatrixXd& V) {
+inline DD inner(const Part& q, const Eigen::MatrixXd& V) {
   DD s;
   const bool diag = V.cols() == 1;
   for (std::size_t t = 0; t < q.value.size(); ++t) {
@@ -77,10 +209,254 @@ DD inner(const Part& q, const Eigen::MatrixXd& V) {
   return s;
 }
 
+/// Columns per panel of the blocked Cholesky factorisation: a trailing column takes the
+/// panel's updates while it is in cache (same operations, in the same order, as column by
+/// column).
+constexpr std::size_t kPanel = 32;
+
+/// M_ij = <A_i, L A_j R> (lower triangle) and its Cholesky factor into (Mh, Ml).
+inline bool factor_body(const Problem& prob, const std::vector<std::vector<Part>>& all_parts,
+                        const BlockMatrix& Lm, const BlockMatrix& Rm, std::vector<double>& Mh,
+                        std::vector<double>& Ml) {
+  const auto m = static_cast<std::size_t>(prob.num_constraints());
+  Mh.assign(m * m, 0.0);
+  Ml.assign(m * m, 0.0);
+  auto add_M = [&](std::size_t i, std::size_t j, const DD& v) {
+    const DD s = DD(Mh[i + j * m], Ml[i + j * m]) + v;
+    Mh[i + j * m] = s.hi;
+    Ml[i + j * m] = s.lo;
+  };
+  DDMat U, P;  // U: A_j R on the rows of A_j's support, stored transposed (n × |K|)
+  Eigen::MatrixXd Rt;
+  for (std::size_t k = 0; k < prob.blocks.size(); ++k) {
+    const Eigen::MatrixXd& L = Lm.blocks[k];
+    const Eigen::MatrixXd& R = Rm.blocks[k];
+    const Index n = L.rows();
+    const auto& parts = all_parts[k];
+    if (L.cols() != 1) Rt = R.transpose();  // R's rows as contiguous columns
+    // M_ij += <A_i, L A_j R> for i ≥ j (the parts are in constraint order).
+    for (std::size_t pj = 0; pj < parts.size(); ++pj) {
+      const Part& qj = parts[pj];
+      const auto j = static_cast<std::size_t>(qj.constraint);
+      if (L.cols() == 1) {
+        P.reset(n, 1);
+        for (std::size_t t = 0; t < qj.value.size(); ++t) {
+          const Index r = qj.row[t];
+          P.set(r, 0, two_prod(L(r, 0), qj.value[t]) * R(r, 0));
+        }
+      } else {
+        // U = A_j R on the rows K of A_j's support, then P = L[:, K] U.
+        const auto& K = qj.support;
+        const auto nk = static_cast<Index>(K.size());
+        U.reset(n, nk);
+        auto slot = [&](Index r) {
+          return static_cast<Index>(std::lower_bound(K.begin(), K.end(), r) - K.begin());
+        };
+        for (std::size_t t = 0; t < qj.value.size(); ++t) {
+          const Index r = qj.row[t], c = qj.col[t];
+          const double a = qj.value[t];
+          const Index sr = slot(r), sc = slot(c);
+          add_exact_products(n, a, &Rt(0, c), &U.hi[U.at(0, sr)], &U.lo[U.at(0, sr)]);
+          if (r != c) {
+            add_exact_products(n, a, &Rt(0, r), &U.hi[U.at(0, sc)], &U.lo[U.at(0, sc)]);
+          }
+        }
+        P.reset(n, n);
+        for (Index col = 0; col < n; ++col) {
+          for (Index s = 0; s < nk; ++s) {
+            const Index kk = K[static_cast<std::size_t>(s)];
+            add_scaled(n, U.get(col, s), &L(0, kk), &P.hi[P.at(0, col)], &P.lo[P.at(0, col)]);
+          }
+        }
+      }
+      std::size_t pi = pj;
+      for (; pi + kChains <= parts.size(); pi += kChains) {
+        DD sums[kChains];
+        inner_interleaved(&parts[pi], P, sums);
+        for (std::size_t w = 0; w < kChains; ++w) {
+          add_M(static_cast<std::size_t>(parts[pi + w].constraint), j, sums[w]);
+        }
+      }
+      for (; pi < parts.size(); ++pi) {
+        add_M(static_cast<std::size_t>(parts[pi].constraint), j, inner(parts[pi], P));
+      }
+    }
+  }
+  // Cholesky factor, lower triangle in place: right-looking, by panels of columns.
+  auto get = [&](std::size_t i, std::size_t j) { return DD(Mh[i + j * m], Ml[i + j * m]); };
+  auto update = [&](std::size_t c, std::size_t j) {  // column c (rows ≥ c) −= col j · M_cj
+    const DD f = get(c, j);
+    if (f == 0) return;
+    sub_scaled(static_cast<Index>(m - c), &Mh[c + j * m], &Ml[c + j * m], f, &Mh[c + c * m],
+               &Ml[c + c * m]);
+  };
+  const double* xh[kPanel];
+  const double* xl[kPanel];
+  DD fs[kPanel];
+  for (std::size_t j0 = 0; j0 < m; j0 += kPanel) {
+    const std::size_t j1 = std::min(m, j0 + kPanel);
+    for (std::size_t j = j0; j < j1; ++j) {
+      DD d = get(j, j);
+      if (!(d > 0)) return false;
+      d = sqrt(d);
+      Mh[j + j * m] = d.hi;
+      Ml[j + j * m] = d.lo;
+      for (std::size_t i = j + 1; i < m; ++i) {
+        const DD v = get(i, j) / d;
+        Mh[i + j * m] = v.hi;
+        Ml[i + j * m] = v.lo;
+      }
+      for (std::size_t c = j + 1; c < j1; ++c) update(c, j);
+    }
+    for (std::size_t c = j1; c < m; ++c) {  // the panel's updates of column c (rows ≥ c)
+      std::size_t count = 0;
+      for (std::size_t j = j0; j < j1; ++j) {
+        const DD f = get(c, j);
+        if (f == 0) continue;
+        xh[count] = &Mh[c + j * m];
+        xl[count] = &Ml[c + j * m];
+        fs[count++] = f;
+      }
+      sub_panel(static_cast<Index>(m - c), count, xh, xl, fs, &Mh[c + c * m], &Ml[c + c * m]);
+    }
+  }
+  return true;
+}
+
+/// The body of ExtendedNewton::solve() (see there), with the factor (Ch, Cl).
+inline void solve_body(const Problem& prob, const std::vector<std::vector<Part>>& all_parts,
+                       const std::vector<double>& Ch, const std::vector<double>& Cl,
+                       const BlockMatrix& Lm, const BlockMatrix& Rm, const BlockMatrix& Wm,
+                       const BlockMatrix& Xm, const BlockMatrix& Rdm, const BlockMatrix* second,
+                       double target, Eigen::VectorXd& dy_out, BlockMatrix& dX_out,
+                       BlockMatrix& dZ_out) {
+  const std::size_t nb = prob.blocks.size();
+  const auto m = static_cast<std::size_t>(prob.num_constraints());
+  std::vector<double> yh(m), yl(m, 0.0);
+  for (std::size_t i = 0; i < m; ++i) yh[i] = prob.b[static_cast<Index>(i)];
+  auto add_y = [&](std::size_t i, const DD& v) {
+    const DD s = DD(yh[i], yl[i]) + v;
+    yh[i] = s.hi;
+    yl[i] = s.lo;
+  };
+  DDMat S, tmp, P;
+  // Right-hand side b − target·A(W) + A(sym(L Rd R)) + A(second).
+  for (std::size_t k = 0; k < nb; ++k) {
+    const Eigen::MatrixXd& Rd = Rdm.blocks[k];
+    S.reset(Rd.rows(), Rd.cols());
+    for (Index j = 0; j < Rd.cols(); ++j) {
+      for (Index i = 0; i < Rd.rows(); ++i) S.hi[S.at(i, j)] = Rd(i, j);
+    }
+    lsr(Lm.blocks[k], S, Rm.blocks[k], tmp, P);
+    for (const Part& q : all_parts[k]) {
+      DD s = inner(q, P) - inner(q, Wm.blocks[k]) * target;
+      if (second != nullptr) s += inner(q, second->blocks[k]);
+      add_y(static_cast<std::size_t>(q.constraint), s);
+    }
+  }
+  // Forward substitution by columns (each entry takes its updates in the order of a row-wise
+  // substitution), then backward by rows.
+  for (std::size_t k = 0; k < m; ++k) {
+    const DD v = DD(yh[k], yl[k]) / DD(Ch[k + k * m], Cl[k + k * m]);
+    yh[k] = v.hi;
+    yl[k] = v.lo;
+    if (k + 1 < m) {
+      sub_scaled(static_cast<Index>(m - k - 1), &Ch[k + 1 + k * m], &Cl[k + 1 + k * m], v,
+                 &yh[k + 1], &yl[k + 1]);
+    }
+  }
+  for (std::size_t i = m; i-- > 0;) {
+    DD s(yh[i], yl[i]);
+    for (std::size_t k = i + 1; k < m; ++k) {
+      s -= DD(Ch[k + i * m], Cl[k + i * m]) * DD(yh[k], yl[k]);
+    }
+    const DD v = s / DD(Ch[i + i * m], Cl[i + i * m]);
+    yh[i] = v.hi;
+    yl[i] = v.lo;
+  }
+  // dZ = Rd − A*(dy), dX = target·W − X − sym(L dZ R) − second, rounded to double.
+  dy_out.resize(static_cast<Index>(m));
+  for (std::size_t i = 0; i < m; ++i) {
+    dy_out[static_cast<Index>(i)] = static_cast<double>(DD(yh[i], yl[i]));
+  }
+  dX_out = zeros(prob.blocks);
+  dZ_out = zeros(prob.blocks);
+  DDMat& dZ = S;
+  for (std::size_t k = 0; k < nb; ++k) {
+    const Eigen::MatrixXd& Rd = Rdm.blocks[k];
+    dZ.reset(Rd.rows(), Rd.cols());
+    for (Index j = 0; j < Rd.cols(); ++j) {
+      for (Index i = 0; i < Rd.rows(); ++i) dZ.hi[dZ.at(i, j)] = Rd(i, j);
+    }
+    const bool diag = Rd.cols() == 1;
+    for (const Part& q : all_parts[k]) {
+      const auto ci = static_cast<std::size_t>(q.constraint);
+      const DD yi(yh[ci], yl[ci]);
+      for (std::size_t t = 0; t < q.value.size(); ++t) {
+        const Index r = q.row[t], c = q.col[t];
+        const DD a = yi * q.value[t];
+        if (diag) {
+          dZ.add(r, 0, -a);
+        } else {
+          dZ.add(r, c, -a);
+          if (r != c) dZ.add(c, r, -a);
+        }
+      }
+    }
+    lsr(Lm.blocks[k], dZ, Rm.blocks[k], tmp, P);
+    auto& dXo = dX_out.blocks[k];
+    auto& dZo = dZ_out.blocks[k];
+    const auto& W = Wm.blocks[k];
+    const auto& X = Xm.blocks[k];
+    for (Index j = 0; j < dZ.cols; ++j) {
+      for (Index i = 0; i < dZ.rows; ++i) {
+        const DD sym_lsr = diag ? P.get(i, j) : (P.get(i, j) + P.get(j, i)) * 0.5;
+        DD v = two_prod(target, W(i, j)) - DD(X(i, j)) - sym_lsr;
+        if (second != nullptr) v -= DD(second->blocks[k](i, j));
+        dXo(i, j) = static_cast<double>(v);
+        dZo(i, j) = static_cast<double>(dZ.get(i, j));
+      }
+    }
+  }
+}
+
+#ifdef DELAYLMI_EXTENDED_FMA_CLONE
+// The AVX2+FMA copies: `flatten` inlines every call of the bodies (the double-double
+// operations, std::fma) so that all of it is compiled for the target.
+[[gnu::target("avx2,fma"), gnu::flatten]] bool factor_fma(
+    const Problem& prob, const std::vector<std::vector<Part>>& parts, const BlockMatrix& L,
+    const BlockMatrix& R, std::vector<double>& Mh, std::vector<double>& Ml) {
+  return factor_body(prob, parts, L, R, Mh, Ml);
+}
+[[gnu::target("avx2,fma"), gnu::flatten]] void solve_fma(
+    const Problem& prob, const std::vector<std::vector<Part>>& parts,
+    const std::vector<double>& Ch, const std::vector<double>& Cl, const BlockMatrix& L,
+    const BlockMatrix& R, const BlockMatrix& W, const BlockMatrix& X, const BlockMatrix& Rd,
+    const BlockMatrix* second, double target, Eigen::VectorXd& dy, BlockMatrix& dX,
+    BlockMatrix& dZ) {
+  solve_body(prob, parts, Ch, Cl, L, R, W, X, Rd, second, target, dy, dX, dZ);
+}
+bool cpu_has_fma() {
+  static const bool has = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  return has;
+}
+#endif
+
 }  // namespace
 
-ExtendedNewton::ExtendedNewton(const Problem& p)
-    : p_(p), m_(p.num_constraints()), parts_(p.blocks.size()) {
+bool ExtendedNewton::fma_kernels_available() {
+#ifdef DELAYLMI_EXTENDED_FMA_CLONE
+  return cpu_has_fma();
+#else
+  return false;
+#endif
+}
+
+ExtendedNewton::ExtendedNewton(const Problem& p, Kernels kernels)
+    : p_(p),
+      m_(p.num_constraints()),
+      parts_(p.blocks.size()),
+      fma_(kernels == Kernels::kAuto && fma_kernels_available()) {
   for (Index i = 0; i < m_; ++i) {
     for (const auto& part : p.A[static_cast<std::size_t>(i)].parts) {
       Part q;
@@ -114,144 +490,31 @@ ExtendedNewton::ExtendedNewton(const Problem& p)
   }
 }
 
-bool ExtendedNewton::factor(const BlockMatrix& Lm, const BlockMatrix& Rm) {
-  const auto m = static_cast<std::size_t>(m_);
-  std::vector<DD> M(m * m);  // lower triangle used
-  DDMat U, P;
-  for (std::size_t k = 0; k < p_.blocks.size(); ++k) {
-    const Eigen::MatrixXd& L = Lm.blocks[k];
-    const Eigen::MatrixXd& R = Rm.blocks[k];
-    const Index n = L.rows();
-    const auto& parts = parts_[k];
-    // M_ij += <A_i, L A_j R> for i ≥ j (the parts are in constraint order).
-    for (std::size_t pj = 0; pj < parts.size(); ++pj) {
-      const Part& qj = parts[pj];
-      const auto j = static_cast<std::size_t>(qj.constraint);
-      if (L.cols() == 1) {
-        P = DDMat(n, 1);
-        for (std::size_t t = 0; t < qj.value.size(); ++t) {
-          const Index r = qj.row[t];
-          P(r, 0) = two_prod(L(r, 0), qj.value[t]) * R(r, 0);
-        }
-      } else {
-        // U = A_j R on the rows K of A_j's support, then P = L[:, K] U.
-        const auto& K = qj.support;
-        const auto nk = static_cast<Index>(K.size());
-        U = DDMat(nk, n);
-        auto slot = [&](Index r) {
-          return static_cast<Index>(std::lower_bound(K.begin(), K.end(), r) - K.begin());
-        };
-        for (std::size_t t = 0; t < qj.value.size(); ++t) {
-          const Index r = qj.row[t], c = qj.col[t];
-          const double a = qj.value[t];
-          const Index sr = slot(r), sc = slot(c);
-          for (Index col = 0; col < n; ++col) U(sr, col) += two_prod(a, R(c, col));
-          if (r != c) {
-            for (Index col = 0; col < n; ++col) U(sc, col) += two_prod(a, R(r, col));
-          }
-        }
-        P = DDMat(n, n);
-        for (Index col = 0; col < n; ++col) {
-          for (Index s = 0; s < nk; ++s) {
-            const DD u = U(s, col);
-            const Index kk = K[static_cast<std::size_t>(s)];
-            for (Index row = 0; row < n; ++row) P(row, col) += u * L(row, kk);
-          }
-        }
-      }
-      for (std::size_t pi = pj; pi < parts.size(); ++pi) {
-        M[static_cast<std::size_t>(parts[pi].constraint) + j * m] += inner(parts[pi], P);
-      }
-    }
+bool ExtendedNewton::factor(const BlockMatrix& L, const BlockMatrix& R) {
+#ifdef DELAYLMI_EXTENDED_FMA_CLONE
+  const bool ok = fma_ ? factor_fma(p_, parts_, L, R, chol_hi_, chol_lo_)
+                       : factor_body(p_, parts_, L, R, chol_hi_, chol_lo_);
+#else
+  const bool ok = factor_body(p_, parts_, L, R, chol_hi_, chol_lo_);
+#endif
+  if (!ok) {  // no factor: solve() must not be called (see the header)
+    chol_hi_.clear();
+    chol_lo_.clear();
   }
-  // Cholesky factor, lower triangle in place (right-looking, by columns).
-  for (std::size_t j = 0; j < m; ++j) {
-    DD d = M[j + j * m];
-    if (!(d > 0)) return false;
-    d = sqrt(d);
-    M[j + j * m] = d;
-    for (std::size_t i = j + 1; i < m; ++i) M[i + j * m] /= d;
-    for (std::size_t c = j + 1; c < m; ++c) {
-      const DD f = M[c + j * m];
-      if (f == 0) continue;
-      for (std::size_t i = c; i < m; ++i) M[i + c * m] -= M[i + j * m] * f;
-    }
-  }
-  chol_ = std::move(M);
-  return true;
+  return ok;
 }
 
-void ExtendedNewton::solve(const BlockMatrix& Lm, const BlockMatrix& Rm, const BlockMatrix& Wm,
-                           const BlockMatrix& Xm, const BlockMatrix& Rdm,
-                           const BlockMatrix* second, double target, Eigen::VectorXd& dy_out,
-                           BlockMatrix& dX_out, BlockMatrix& dZ_out) const {
-  const std::size_t nb = p_.blocks.size();
-  const auto m = static_cast<std::size_t>(m_);
-  std::vector<DD> dy(m);
-  for (std::size_t i = 0; i < m; ++i) dy[i] = DD(p_.b[static_cast<Index>(i)]);
-  DDMat tmp, P;
-  // Right-hand side b − target·A(W) + A(sym(L Rd R)) + A(second).
-  for (std::size_t k = 0; k < nb; ++k) {
-    const Eigen::MatrixXd& Rd = Rdm.blocks[k];
-    lsr(Lm.blocks[k], [&](Index i, Index j) { return DD(Rd(i, j)); }, Rm.blocks[k], tmp, P);
-    for (const Part& q : parts_[k]) {
-      DD s = inner(q, P) - inner(q, Wm.blocks[k]) * target;
-      if (second != nullptr) s += inner(q, second->blocks[k]);
-      dy[static_cast<std::size_t>(q.constraint)] += s;
-    }
+void ExtendedNewton::solve(const BlockMatrix& L, const BlockMatrix& R, const BlockMatrix& W,
+                           const BlockMatrix& X, const BlockMatrix& Rd,
+                           const BlockMatrix* second, double target, Eigen::VectorXd& dy,
+                           BlockMatrix& dX, BlockMatrix& dZ) const {
+#ifdef DELAYLMI_EXTENDED_FMA_CLONE
+  if (fma_) {
+    solve_fma(p_, parts_, chol_hi_, chol_lo_, L, R, W, X, Rd, second, target, dy, dX, dZ);
+    return;
   }
-  const std::vector<DD>& C = chol_;
-  for (std::size_t i = 0; i < m; ++i) {
-    DD s = dy[i];
-    for (std::size_t k = 0; k < i; ++k) s -= C[i + k * m] * dy[k];
-    dy[i] = s / C[i + i * m];
-  }
-  for (std::size_t i = m; i-- > 0;) {
-    DD s = dy[i];
-    for (std::size_t k = i + 1; k < m; ++k) s -= C[k + i * m] * dy[k];
-    dy[i] = s / C[i + i * m];
-  }
-  // dZ = Rd − A*(dy), dX = target·W − X − sym(L dZ R) − second, rounded to double.
-  dy_out.resize(m_);
-  for (std::size_t i = 0; i < m; ++i) dy_out[static_cast<Index>(i)] = static_cast<double>(dy[i]);
-  dX_out = zeros(p_.blocks);
-  dZ_out = zeros(p_.blocks);
-  DDMat dZ;
-  for (std::size_t k = 0; k < nb; ++k) {
-    const Eigen::MatrixXd& Rd = Rdm.blocks[k];
-    dZ = DDMat(Rd.rows(), Rd.cols());
-    for (Index j = 0; j < Rd.cols(); ++j) {
-      for (Index i = 0; i < Rd.rows(); ++i) dZ(i, j) = DD(Rd(i, j));
-    }
-    const bool diag = Rd.cols() == 1;
-    for (const Part& q : parts_[k]) {
-      const DD yi = dy[static_cast<std::size_t>(q.constraint)];
-      for (std::size_t t = 0; t < q.value.size(); ++t) {
-        const Index r = q.row[t], c = q.col[t];
-        const DD a = yi * q.value[t];
-        if (diag) {
-          dZ(r, 0) -= a;
-        } else {
-          dZ(r, c) -= a;
-          if (r != c) dZ(c, r) -= a;
-        }
-      }
-    }
-    lsr(Lm.blocks[k], [&](Index i, Index j) { return dZ(i, j); }, Rm.blocks[k], tmp, P);
-    auto& dXo = dX_out.blocks[k];
-    auto& dZo = dZ_out.blocks[k];
-    const auto& W = Wm.blocks[k];
-    const auto& X = Xm.blocks[k];
-    for (Index j = 0; j < dZ.cols; ++j) {
-      for (Index i = 0; i < dZ.rows; ++i) {
-        const DD sym_lsr = diag ? P(i, j) : (P(i, j) + P(j, i)) * 0.5;
-        DD v = two_prod(target, W(i, j)) - DD(X(i, j)) - sym_lsr;
-        if (second != nullptr) v -= DD(second->blocks[k](i, j));
-        dXo(i, j) = static_cast<double>(v);
-        dZo(i, j) = static_cast<double>(dZ(i, j));
-      }
-    }
-  }
+#endif
+  solve_body(p_, parts_, chol_hi_, chol_lo_, L, R, W, X, Rd, second, target, dy, dX, dZ);
 }
 
 }  // namespace delaylmi::sdp::detail

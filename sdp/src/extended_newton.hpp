@@ -17,7 +17,8 @@
 // |K_j|·n²) for the products L A_j R, Σ_blocks parts·nnz/2 for M's entries (read on A_i's
 // entries only), m³/3 for the Cholesky factor, 4n³ per block for the right-hand sides and dX;
 // each a double-double operation (≈ 10–20 double operations). estimated_work() returns that
-// count, for the caller's budget.
+// count, for the caller's budget. On x86-64 the kernels also exist compiled for AVX2 and FMA,
+// used when the CPU has them (same results; see extended_newton.cpp).
 
 #include <vector>
 
@@ -29,7 +30,13 @@ namespace delaylmi::sdp::detail {
 
 class ExtendedNewton {
  public:
-  explicit ExtendedNewton(const Problem& p);
+  /// kAuto: the AVX2+FMA kernels where the CPU has them, else the baseline ones (the same
+  /// numbers, bit for bit; kBaseline forces the latter, for tests).
+  enum class Kernels { kAuto, kBaseline };
+  explicit ExtendedNewton(const Problem& p, Kernels kernels = Kernels::kAuto);
+
+  /// Whether kAuto uses the AVX2+FMA kernels on this CPU.
+  [[nodiscard]] static bool fma_kernels_available();
 
   /// Operation count of one solve() (see the file comment), an estimate for budgets.
   [[nodiscard]] double estimated_work() const { return work_; }
@@ -39,7 +46,7 @@ class ExtendedNewton {
   /// positive definite in double-double.
   bool factor(const BlockMatrix& L, const BlockMatrix& R);
 
-  /// With the M of the last successful factor() (whose L, R must be passed again): solves
+  /// After a successful factor(), with its M (whose L, R must be passed again): solves
   /// M dy = b − target·A(W) + A(sym(L Rd R)) + A(second) and returns dy, dZ = Rd − A*(dy),
   /// dX = target·W − X − sym(L dZ R) − second (second may be null: predictor), all rounded to
   /// double (dX, dZ in the block structure of the problem; diagonal blocks as n×1 columns).
@@ -47,18 +54,22 @@ class ExtendedNewton {
              const BlockMatrix& X, const BlockMatrix& Rd, const BlockMatrix* second,
              double target, Eigen::VectorXd& dy, BlockMatrix& dX, BlockMatrix& dZ) const;
 
- private:
   struct Part {  // one constraint's entries in one block, upper triangle (r ≤ c)
     Index constraint = 0;
     std::vector<Index> row, col;
     std::vector<double> value;
     std::vector<Index> support;  // distinct indices of rows and columns, ascending
   };
+
+ private:
   const Problem& p_;
   Index m_ = 0;
   std::vector<std::vector<Part>> parts_;  // per block, in the order of the constraints
   double work_ = 0;
-  std::vector<DD> chol_;  // m×m, column-major, lower triangle: the factor of M
+  bool fma_ = false;  // the AVX2+FMA kernels
+  // The factor of M: m×m, column-major, lower triangle, as two arrays (high and low parts of
+  // the double-double entries: SIMD-friendly loops).
+  std::vector<double> chol_hi_, chol_lo_;
 };
 
 }  // namespace delaylmi::sdp::detail

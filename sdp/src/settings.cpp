@@ -46,7 +46,7 @@ void Settings::validate() const {
   if (!(extended_max_work >= 0)) {
     throw InvalidInput(fmt::format(
         "Settings::extended_max_work = {}: expected ≥ 0 (0 disables the double-double "
-        "end game; 2e8 is the default)",
+        "end game; 1e9 is the default)",
         extended_max_work));
   }
 }

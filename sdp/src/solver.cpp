@@ -1069,6 +1069,7 @@ Result Ipm::run(Clock::time_point t0) {
       // double-double if that is affordable; else the stall rules below decide as before.
       extended_tried = true;
       detail::ExtendedNewton ext(p_);
+      info_.extended_work = ext.estimated_work();
       if (ext.estimated_work() <= s_.extended_max_work) {
         extended_.emplace(std::move(ext));
         // And with the NT direction: HKM's iterates on qap8 keep stalling there with steps of
@@ -1102,70 +1103,76 @@ Result Ipm::run(Clock::time_point t0) {
                                   "scaling, failed)"
                                 : "iterate left the cone (Cholesky of X or Z failed)");
     }
-    const auto ts = Clock::now();
-    assembler_.assemble(scale_left(), scale_right(), M_);
-    info_.schur_seconds += seconds_since(ts);
-    auto tf = Clock::now();
-    // In place (dense M: no m×m copy) until M first needs a shift; a failed in-place attempt
-    // has overwritten M_, so that retry assembles M again, and from then on M is factored
-    // from a copy (a near-singular M tends to stay so: qap8/qap10 need 16 shifts). Only the
-    // destructive path reads max M_ii beforehand; otherwise M_ is intact when a shift is due.
-    const bool in_place =
-        !shifted_before_ && schur_solver_->storage() == SchurStorage::kDense;
-    double max_diagonal = in_place ? M_.max_diagonal() : 0.0;
-    FactorReport fr =
-        in_place ? schur_solver_->factorize_in_place(M_) : schur_solver_->factorize(M_);
-    if (fr.status == FactorStatus::kNotPositiveDefinite && !in_place) {
-      max_diagonal = M_.max_diagonal();
-    }
-    double shift = 0;
-    for (int attempt = 0; fr.status == FactorStatus::kNotPositiveDefinite && attempt < 3;
-         ++attempt) {
-      // Near-singular M: a documented diagonal shift, grown by 1e-14·10^(2·attempt)·max M_ii.
-      const double increment =
-          1e-14 * std::pow(100.0, attempt) * std::max(max_diagonal + shift, 1e-300);
-      shift += increment;
-      ++info_.schur_shifts;
-      if (in_place && attempt == 0) {
-        info_.factor_seconds += seconds_since(tf);
-        const auto tr = Clock::now();
-        assembler_.assemble(scale_left(), scale_right(), M_);
-        M_.add_to_diagonal(shift);
-        info_.schur_seconds += seconds_since(tr);
-        tf = Clock::now();
-      } else {
-        M_.add_to_diagonal(increment);
-      }
-      shifted_before_ = true;
-      fr = schur_solver_->factorize(M_);
-    }
-    info_.factor_seconds += seconds_since(tf);
-    if (fr.status != FactorStatus::kOk) {
-      record(k, 0, 0, 0);
-      return finish_best(k,
-                    "Schur complement factorisation failed: " + fr.message);
-    }
     if (extended_) {
-      // The double factor stays for when M is not positive definite in double-double.
+      // The Newton system in double-double (the end game); the double M only if M is not
+      // positive definite in double-double.
       const auto tx = Clock::now();
       extended_factored_ = extended_->factor(scale_left(), scale_right());
       info_.factor_seconds += seconds_since(tx);
     }
-    // Per-iteration constants of the right-hand side.
-    BlockMatrix& XRdW = ws_At_;
-    const BlockMatrix& left = scale_left();
-    const BlockMatrix& right = scale_right();
-    for (std::size_t b = 0; b < p_.blocks.size(); ++b) {
-      if (is_diag(b)) {
-        XRdW.blocks[b] =
-            left.blocks[b].cwiseProduct(r_.Rd.blocks[b]).cwiseProduct(right.blocks[b]);
-      } else {
-        sym_product(left.blocks[b], r_.Rd.blocks[b], right.blocks[b], ws_TW_[b], ws_XTW_[b],
-                    XRdW.blocks[b]);
+    if (!extended_factored_) {
+      const auto ts = Clock::now();
+      assembler_.assemble(scale_left(), scale_right(), M_);
+      info_.schur_seconds += seconds_since(ts);
+      auto tf = Clock::now();
+      // In place (dense M: no m×m copy) until M first needs a shift; a failed in-place attempt
+      // has overwritten M_, so that retry assembles M again, and from then on M is factored
+      // from a copy (a near-singular M tends to stay so: qap8/qap10 need 16 shifts). Only the
+      // destructive path reads max M_ii beforehand; otherwise M_ is intact when a shift is due.
+      const bool in_place =
+          !shifted_before_ && schur_solver_->storage() == SchurStorage::kDense;
+      double max_diagonal = in_place ? M_.max_diagonal() : 0.0;
+      FactorReport fr =
+          in_place ? schur_solver_->factorize_in_place(M_) : schur_solver_->factorize(M_);
+      if (fr.status == FactorStatus::kNotPositiveDefinite && !in_place) {
+        max_diagonal = M_.max_diagonal();
+      }
+      double shift = 0;
+      for (int attempt = 0; fr.status == FactorStatus::kNotPositiveDefinite && attempt < 3;
+           ++attempt) {
+        // Near-singular M: a documented diagonal shift, grown by 1e-14·10^(2·attempt)·max M_ii.
+        const double increment =
+            1e-14 * std::pow(100.0, attempt) * std::max(max_diagonal + shift, 1e-300);
+        shift += increment;
+        ++info_.schur_shifts;
+        if (in_place && attempt == 0) {
+          info_.factor_seconds += seconds_since(tf);
+          const auto tr = Clock::now();
+          assembler_.assemble(scale_left(), scale_right(), M_);
+          M_.add_to_diagonal(shift);
+          info_.schur_seconds += seconds_since(tr);
+          tf = Clock::now();
+        } else {
+          M_.add_to_diagonal(increment);
+        }
+        shifted_before_ = true;
+        fr = schur_solver_->factorize(M_);
+      }
+      info_.factor_seconds += seconds_since(tf);
+      if (fr.status != FactorStatus::kOk) {
+        record(k, 0, 0, 0);
+        return finish_best(k,
+                      "Schur complement factorisation failed: " + fr.message);
       }
     }
-    op_.apply(XRdW, AXRdW_);
-    op_.apply(W_, AW_);
+    // Per-iteration constants of the double right-hand side (the double-double system forms
+    // its own).
+    if (!extended_factored_) {
+      BlockMatrix& XRdW = ws_At_;
+      const BlockMatrix& left = scale_left();
+      const BlockMatrix& right = scale_right();
+      for (std::size_t b = 0; b < p_.blocks.size(); ++b) {
+        if (is_diag(b)) {
+          XRdW.blocks[b] =
+              left.blocks[b].cwiseProduct(r_.Rd.blocks[b]).cwiseProduct(right.blocks[b]);
+        } else {
+          sym_product(left.blocks[b], r_.Rd.blocks[b], right.blocks[b], ws_TW_[b], ws_XTW_[b],
+                      XRdW.blocks[b]);
+        }
+      }
+      op_.apply(XRdW, AXRdW_);
+      op_.apply(W_, AW_);
+    }
 
     // Predictor (affine scaling, σ = 0).
     auto td = Clock::now();

@@ -3,6 +3,8 @@
 // a degenerate end game (cond(M) ≈ 1e20) a direction whose defect A(dX) − (b − A(X)) — what
 // a full step leaves as primal residual — is still at the rounding of dX to double.
 #include <random>
+#include <stdexcept>
+#include <vector>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
@@ -21,30 +23,42 @@ using Eigen::VectorXd;
 using sdp::BlockKind;
 using sdp::BlockMatrix;
 
-// Blocks 6 (symmetric), 3 (diagonal), 4 (symmetric); m ≤ 30 constraints with random entries
-// in random blocks, either triangle, and each a dominant entry (5.0) at a position of its own
-// (the constraints are independent); constraint `empty` (if ≥ 0) has none.
-sdp::Problem random_problem(Index m, std::uint64_t seed, Index empty = -1) {
+// Blocks 6 (symmetric), 3 (diagonal), 4 (symmetric) by default; m constraints (at most the
+// number of upper-triangle positions of the symmetric blocks: 31 by default) with random
+// entries in random blocks, either triangle, and each a dominant entry (5.0) at a position of
+// its own (the constraints are independent); constraint `empty` (if ≥ 0) has none.
+sdp::Problem random_problem(Index m, std::uint64_t seed, Index empty = -1,
+                            std::vector<sdp::BlockSpec> blocks = {{BlockKind::kSymmetric, 6},
+                                                                  {BlockKind::kDiagonal, 3},
+                                                                  {BlockKind::kSymmetric, 4}}) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> g;
   std::uniform_real_distribution<double> u(0, 1);
   sdp::Problem p;
-  p.blocks = {{BlockKind::kSymmetric, 6}, {BlockKind::kDiagonal, 3}, {BlockKind::kSymmetric, 4}};
+  p.blocks = std::move(blocks);
+  const auto nb = static_cast<Index>(p.blocks.size());
   p.A.resize(static_cast<std::size_t>(m));
   p.b = VectorXd::Zero(m);
   for (Index i = 0; i < m; ++i) {
     p.b[i] = g(rng);
     if (i == empty) continue;
     auto& A = p.A[static_cast<std::size_t>(i)];
-    {  // position i of the upper triangles of block 0 (21), then of block 2 (10)
-      const Index k = i < 21 ? 0 : 2;
-      Index t = i < 21 ? i : i - 21;
+    {  // position i of the upper triangles of the symmetric blocks, in block order
+      Index t = i, k = 0;
+      for (; k < nb; ++k) {
+        const auto& spec = p.blocks[static_cast<std::size_t>(k)];
+        if (spec.kind == BlockKind::kDiagonal) continue;
+        const Index positions = spec.size * (spec.size + 1) / 2;
+        if (t < positions) break;
+        t -= positions;
+      }
+      if (k == nb) throw std::invalid_argument("random_problem: m too large for the blocks");
       Index c = 0;
       while (t > c) t -= ++c;  // column c holds positions c(c+1)/2 … c(c+1)/2 + c
       A.add(k, t, c, 5.0);
     }
-    for (Index k = 0; k < 3; ++k) {
-      if (k != i % 3 && u(rng) < 0.5) continue;  // every constraint has some block
+    for (Index k = 0; k < nb; ++k) {
+      if (k != i % nb && u(rng) < 0.5) continue;  // every constraint has some block
       const auto& spec = p.blocks[static_cast<std::size_t>(k)];
       const int count = 1 + static_cast<int>(u(rng) * 4);
       for (int e = 0; e < count; ++e) {
@@ -258,6 +272,64 @@ TEST(ExtendedNewton, FullStepLeavesNoPrimalResidualWhenIllConditioned) {
   }
   // The reason for the double-double system: the double one's defect is far larger here.
   EXPECT_GE(double_worse, 8);
+}
+
+// Larger blocks and m = 100: several panels of the blocked Cholesky factorisation, trailing
+// columns updated a panel at a time, interleaved sums of M's entries — still the double
+// system's direction on well-conditioned data.
+const std::vector<sdp::BlockSpec> kLargerBlocks = {
+    {BlockKind::kSymmetric, 12}, {BlockKind::kDiagonal, 5}, {BlockKind::kSymmetric, 9}};
+
+TEST(ExtendedNewton, LargerSystemMatchesTheDoubleOne) {
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    SCOPED_TRACE(seed);
+    const sdp::Problem p = random_problem(100, seed, -1, kLargerBlocks);
+    std::mt19937_64 rng(seed + 300);
+    const Pd X = random_pd(p, 0.5, 2.0, random_bases(p, rng), false);
+    const Pd Z = random_pd(p, 0.5, 2.0, random_bases(p, rng), false);
+    const BlockMatrix Rd = random_symmetric(p, rng, 0.1);
+    const BlockMatrix second = random_symmetric(p, rng, 0.01);
+    sdp::detail::ExtendedNewton ext(p);
+    ASSERT_TRUE(ext.factor(X.V, Z.Vinv));
+    VectorXd dy;
+    BlockMatrix dX, dZ;
+    ext.solve(X.V, Z.Vinv, Z.Vinv, X.V, Rd, &second, 0.3, dy, dX, dZ);
+    const DoubleDirection d = double_direction(p, X.V, Z.Vinv, Z.Vinv, X.V, Rd, second, 0.3);
+    EXPECT_LE((dy - d.dy).norm(), 1e-9 * (1 + d.dy.norm()));
+    for (std::size_t k = 0; k < p.blocks.size(); ++k) {
+      EXPECT_LE((dX.blocks[k] - d.dX.blocks[k]).norm(), 1e-9 * (1 + d.dX.blocks[k].norm()));
+    }
+    EXPECT_LE(defect(p, X.V, dX), 1e-13);
+  }
+}
+
+// The AVX2+FMA kernels and the baseline ones give the same bits (exactly rounded fma either
+// way, no contraction, no reordering): the solver's results do not depend on the CPU.
+TEST(ExtendedNewton, FmaKernelsGiveTheBaselineNumbersBitForBit) {
+  if (!sdp::detail::ExtendedNewton::fma_kernels_available()) {
+    GTEST_SKIP() << "this CPU has no AVX2+FMA: only the baseline kernels exist here";
+  }
+  using Kernels = sdp::detail::ExtendedNewton::Kernels;
+  const sdp::Problem p = random_problem(100, 7, -1, kLargerBlocks);
+  std::mt19937_64 rng(17);
+  const auto basis = random_bases(p, rng);
+  // Ill-conditioned (as in the end game), where every last bit of M's factor matters.
+  const Pd X = random_pd(p, 1e-10, 1.0, basis, false);
+  const Pd Z = random_pd(p, 1e-10, 1.0, basis, true);
+  const BlockMatrix Rd = random_symmetric(p, rng, 1e-9);
+  const BlockMatrix second = random_symmetric(p, rng, 1e-12);
+  sdp::detail::ExtendedNewton fast(p, Kernels::kAuto), base(p, Kernels::kBaseline);
+  ASSERT_TRUE(fast.factor(X.V, Z.Vinv));
+  ASSERT_TRUE(base.factor(X.V, Z.Vinv));
+  VectorXd dy1, dy2;
+  BlockMatrix dX1, dZ1, dX2, dZ2;
+  fast.solve(X.V, Z.Vinv, Z.Vinv, X.V, Rd, &second, 1e-10, dy1, dX1, dZ1);
+  base.solve(X.V, Z.Vinv, Z.Vinv, X.V, Rd, &second, 1e-10, dy2, dX2, dZ2);
+  EXPECT_TRUE(dy1 == dy2) << "max |Δdy| = " << (dy1 - dy2).cwiseAbs().maxCoeff();
+  for (std::size_t k = 0; k < p.blocks.size(); ++k) {
+    EXPECT_TRUE(dX1.blocks[k] == dX2.blocks[k]) << "block " << k;
+    EXPECT_TRUE(dZ1.blocks[k] == dZ2.blocks[k]) << "block " << k;
+  }
 }
 
 TEST(ExtendedNewton, RefusesASingularM) {

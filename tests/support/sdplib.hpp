@@ -71,11 +71,12 @@ inline const std::set<std::string>& untrusted() {
 
 /// Problems on which delaylmi does not reach the 1e-8 tolerances with the default settings
 /// (stated in the issue note; hinf1, hinf4, control5 and qap8 left this list when the end game
-/// learnt the double-double Newton system, qap10 needs a larger Settings::extended_max_work).
+/// learnt the double-double Newton system, qap10 and control7 when its default budget
+/// Settings::extended_max_work grew to 1e9 with the AVX2+FMA kernels).
 /// For these the test demands honesty instead: never a false "optimal", and a best iterate
 /// whose objective is still within 1e-3 of the reference.
 inline const std::set<std::string>& known_hard() {
-  static const std::set<std::string> h = {"hinf12", "hinf15", "qap10", "control7"};
+  static const std::set<std::string> h = {"hinf12", "hinf15"};
   return h;
 }
 

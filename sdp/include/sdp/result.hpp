@@ -50,6 +50,9 @@ struct Info {
   std::string schur_backend;     // "dense-llt" or "cholmod"; and why
   int schur_shifts = 0;          // diagonal shifts applied to M (near-singular M)
   int extended_iterations = 0;   // iterations whose Newton system was solved in double-double
+  // Estimated operation count of one double-double iteration, when the end game was
+  // considered (compared with Settings::extended_max_work); 0 if it never was.
+  double extended_work = 0;
   std::string message;           // human-readable reason for the status
 };
 
