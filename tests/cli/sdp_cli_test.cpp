@@ -82,6 +82,18 @@ TEST(SdpCliTest, ExtendedMaxWorkControlsTheDoubleDoubleEndGame) {
   EXPECT_NEAR(jon["primal_objective"].get<double>(), 2.0326, 5e-5 * 2.0326);
   EXPECT_EQ(joff["status"], "numerical_problems");
   EXPECT_EQ(joff["extended_iterations"].get<int>(), 0);
+  EXPECT_EQ(joff["extended_work"].get<double>(), 0.0);  // never considered
+  // A budget below the estimate (≈ 4.6e3 operations for hinf1): considered, not taken.
+  const double work = jon["extended_work"].get<double>();
+  EXPECT_GT(work, 0.0);
+  const auto low = scratch("hinf1_low.json");
+  ASSERT_EQ(run("sdp solve " + file + " --quiet --extended-max-work " +
+                std::to_string(0.5 * work) + " --json " + low.string()),
+            1);
+  const auto jlow = read_json(low);
+  EXPECT_EQ(jlow["status"], "numerical_problems");
+  EXPECT_EQ(jlow["extended_iterations"].get<int>(), 0);
+  EXPECT_EQ(jlow["extended_work"].get<double>(), work);
   EXPECT_EQ(run("sdp solve " + file + " --extended-max-work -1"), 2);
 }
 
