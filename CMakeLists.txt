@@ -23,10 +23,11 @@ if(DELAYLMI_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
   # Compile time (CI has 2 cores; the -O2 -g sanitizer build took ≈ 60 of its 90 minutes):
-  # line tables only (-g1) still give file:line in every sanitizer stack trace, and the code
-  # that only drives the libraries — tests, the CLI, the benchmarks — is compiled at -O1
-  # (DELAYLMI_LIGHT_OPTIMIZATION, added to those targets). The libraries keep -O2: the tests'
-  # run time is spent there. Measured per file: -g → -g1 −25 %, -O2 -g → -O1 -g1 −50 %.
+  # line tables only (-g1) still give file:line in every sanitizer stack trace, and all but the
+  # SDP solver and the LMI layer — the tests, the CLI, the benchmarks, analysis/ and problems/
+  # — are compiled at -O1 (DELAYLMI_LIGHT_OPTIMIZATION, added to those targets). sdp/ and lmi/
+  # keep -O2: most of the tests' run time is spent there. Measured per file: -g → -g1 −25 %,
+  # -O2 -g → -O1 -g1 −50 %; the whole CI run at -O2 -g took 88 of its 90 minutes.
   string(REGEX REPLACE "(^| )-g( |$)" "\\1-g1\\2" CMAKE_CXX_FLAGS_RELWITHDEBINFO
     "${CMAKE_CXX_FLAGS_RELWITHDEBINFO}")
   set(DELAYLMI_LIGHT_OPTIMIZATION -O1)

@@ -6,6 +6,7 @@ if(analysis_sources)
   add_library(analysis STATIC ${analysis_sources})
   target_include_directories(analysis PUBLIC ${analysis_include_dirs})
   target_link_libraries(analysis PUBLIC Eigen3::Eigen PRIVATE delaylmi::fmt delaylmi_warnings)
+  target_compile_options(analysis PRIVATE ${DELAYLMI_LIGHT_OPTIMIZATION})
   # NLopt is not linked either: nlp/src/nlopt_on_demand.cpp defines the C entry points the
   # nlopt.hpp wrapper calls and opens the library on the first call (start-up time). Its
   # headers give the prototypes; the library found here is the first one tried at run time.
