@@ -38,6 +38,11 @@
 #include "schur_assembly.hpp"
 
 extern "C" void openblas_set_num_threads(int num_threads);  // OpenBLAS (cblas.h)
+#ifdef EIGEN_USE_BLAS
+// LAPACK (OpenBLAS): the inverse from a Cholesky factor (gfortran ABI: the length of `uplo`).
+extern "C" void dpotri_(const char* uplo, const int* n, double* a, const int* lda, int* info,
+                        std::size_t uplo_len);
+#endif
 
 namespace delaylmi::sdp {
 namespace {
@@ -60,6 +65,10 @@ constexpr double kShortStep = 0.1;
 constexpr double kRayProjectionRange = 1e4;
 constexpr Eigen::Index kLanczosMinSize = 80;  // blocks above this size use Lanczos steps
 constexpr Eigen::Index kLanczosSteps = 30;
+// Blocks above this order whose middle factor T has at most n²/16 nonzero entries form T W
+// from T's entries (2·nnz·n operations) instead of by a dense product (2n³); they also form
+// Z⁻¹ by LAPACK (inverse_from_factor). Smaller blocks keep the plain dense code.
+constexpr Eigen::Index kSparseProductMinSize = 80;
 
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
@@ -106,11 +115,92 @@ double accurate_inner(const BlockMatrix& X, const BlockMatrix& Z) {
 /// Symmetric part (M + Mᵀ)/2.
 Eigen::MatrixXd sym(const Eigen::MatrixXd& M) { return 0.5 * (M + M.transpose()); }
 
-/// out := sym(X (T W)) through the workspaces TW and XTW: the same products and sums as
-/// sym(X * (T * W)), without allocating once the workspaces have their size.
+/// W := V⁻¹ from V = L Lᵀ, exactly symmetric. Blocks above kSparseProductMinSize, where Eigen
+/// goes through BLAS (EIGEN_USE_BLAS), by LAPACK's dpotri (L⁻¹, then L⁻ᵀ L⁻¹: (2/3)n³
+/// operations); else — and in the sanitizer build — by two triangular solves on the identity
+/// (2n³), symmetrised.
+bool inverse_from_factor(const Eigen::LLT<Eigen::MatrixXd>& llt, Eigen::MatrixXd& W) {
+  const Index n = llt.matrixLLT().rows();
+#ifdef EIGEN_USE_BLAS
+  if (n > kSparseProductMinSize && n <= std::numeric_limits<int>::max()) {
+    W = llt.matrixLLT();
+    const int order = static_cast<int>(n);
+    int info = 0;
+    dpotri_("L", &order, W.data(), &order, &info, 1);
+    if (info != 0) return false;
+    W.triangularView<Eigen::StrictlyUpper>() = W.transpose();
+    return W.allFinite();
+  }
+#endif
+  W.setIdentity(n, n);
+  llt.solveInPlace(W);
+  W = sym(W);
+  return true;
+}
+
+
+/// The nonzero entries of a matrix by columns (workspace of sym_product).
+struct SparseColumns {
+  std::vector<Index> start;  // column j's entries are start[j] … start[j + 1] − 1
+  std::vector<Index> row;
+  std::vector<double> value;
+};
+
+
+/// Fills `s` with T's nonzero entries when there are at most T.size()/16 of them (then true);
+/// stops scanning, and returns false, as soon as there are more.
+bool sparse_columns(const Eigen::MatrixXd& T, SparseColumns& s) {
+  const Index n = T.rows();
+  const std::size_t limit = static_cast<std::size_t>(T.size()) / 16;
+  s.start.assign(1, 0);
+  s.row.clear();
+  s.value.clear();
+  for (Index j = 0; j < T.cols(); ++j) {
+    const double* col = T.col(j).data();
+    for (Index i = 0; i < n; ++i) {
+      if (col[i] == 0) continue;
+      if (s.row.size() == limit) return false;
+      s.row.push_back(i);
+      s.value.push_back(col[i]);
+    }
+    s.start.push_back(static_cast<Index>(s.row.size()));
+  }
+  return true;
+}
+
+/// TW := T W; with `sparse` (a workspace) and a block of order above kSparseProductMinSize, a
+/// T with few nonzero entries forms it from them: (T W)(:, j) = Σ_k W(k, j) T(:, k), k
+/// increasing. The dual direction dZ = Rd − A*(dy) and Rd keep the sparsity of C and the A_i
+/// (maxcut, qpG: the graph's edges and the diagonal), so one of the two dense products of
+/// sym(X T W) goes.
+void product_TW(const Eigen::MatrixXd& T, const Eigen::MatrixXd& W, Eigen::MatrixXd& TW,
+                SparseColumns* sparse) {
+  const Index n = T.rows();
+  if (sparse == nullptr || n <= kSparseProductMinSize || !sparse_columns(T, *sparse)) {
+    TW.noalias() = T * W;
+    return;
+  }
+  TW.resize(n, W.cols());
+  const Index* start = sparse->start.data();
+  const Index* row = sparse->row.data();
+  const double* value = sparse->value.data();
+  for (Index j = 0; j < W.cols(); ++j) {
+    double* col = TW.col(j).data();
+    const double* w = W.col(j).data();
+    std::fill(col, col + n, 0.0);
+    for (Index k = 0; k < n; ++k) {
+      const double wk = w[k];
+      for (Index e = start[k]; e < start[k + 1]; ++e) col[row[e]] += value[e] * wk;
+    }
+  }
+}
+
+/// out := sym(X (T W)) through the workspaces TW and XTW, without allocating once the
+/// workspaces have their size; T W as product_TW forms it.
 void sym_product(const Eigen::MatrixXd& X, const Eigen::MatrixXd& T, const Eigen::MatrixXd& W,
-                 Eigen::MatrixXd& TW, Eigen::MatrixXd& XTW, Eigen::MatrixXd& out) {
-  TW.noalias() = T * W;
+                 Eigen::MatrixXd& TW, Eigen::MatrixXd& XTW, Eigen::MatrixXd& out,
+                 SparseColumns* sparse = nullptr) {
+  product_TW(T, W, TW, sparse);
   XTW.noalias() = X * TW;
   out = 0.5 * (XTW + XTW.transpose());
 }
@@ -124,6 +214,21 @@ struct OperatorPattern {
   std::vector<Index> ur, uc;  // upper triangle (r ≤ c)
   std::vector<double> tv;     // workspace: T at the full pattern
 };
+
+/// out := sym(X TW) on the pattern of `op` (zero elsewhere):
+/// (X TW)(r, c) = X(:, r)·TW(:, c) only where the pattern has an entry (2·nnz·n).
+void sym_product_on_pattern(const Eigen::MatrixXd& X, const Eigen::MatrixXd& TW,
+                            const OperatorPattern& op, Eigen::MatrixXd& out) {
+  const Index n = X.rows();
+  out.setZero(n, n);
+  for (std::size_t e = 0; e < op.ur.size(); ++e) {
+    const Index r = op.ur[e];
+    const Index c = op.uc[e];
+    const double f_rc = X.col(r).dot(TW.col(c));
+    const double f_cr = r == c ? f_rc : X.col(c).dot(TW.col(r));
+    out(r, c) = out(c, r) = 0.5 * (f_rc + f_cr);
+  }
+}
 
 /// out := sym(X T W) on the pattern of `op` (zero elsewhere), for symmetric X and T with no
 /// entry outside the pattern: TW = T W column by column from the pattern (nnz·n), then
@@ -145,14 +250,17 @@ void sparse_sym_product(const Eigen::MatrixXd& X, const Eigen::MatrixXd& T,
     std::fill(col, col + n, 0.0);
     for (std::size_t e = 0; e < nnz; ++e) col[fr[e]] += tv[e] * w[fc[e]];
   }
-  out.setZero(n, n);
-  for (std::size_t e = 0; e < op.ur.size(); ++e) {
-    const Index r = op.ur[e];
-    const Index c = op.uc[e];
-    const double f_rc = X.col(r).dot(TW.col(c));
-    const double f_cr = r == c ? f_rc : X.col(c).dot(TW.col(r));
-    out(r, c) = out(c, r) = 0.5 * (f_rc + f_cr);
-  }
+  sym_product_on_pattern(X, TW, op, out);
+}
+
+/// out := sym(X T W) on the pattern of `op` (zero elsewhere) for any symmetric T (Rd has the
+/// entries of C and Z besides the A_i's): T W as product_TW forms it, then only the entries
+/// that <A_i, ·> reads (2·|pattern|·n).
+void pattern_sym_product(const Eigen::MatrixXd& X, const Eigen::MatrixXd& T,
+                         const Eigen::MatrixXd& W, const OperatorPattern& op,
+                         Eigen::MatrixXd& TW, Eigen::MatrixXd& out, SparseColumns* sparse) {
+  product_TW(T, W, TW, sparse);
+  sym_product_on_pattern(X, TW, op, out);
 }
 
 /// max(0, −λmin(V)) over all blocks, the value max(0, −min_eigenvalue(V)) gives. A block with
@@ -246,7 +354,9 @@ class Ipm {
   /// by rounding; without this the primal residual A(X) − b grows in the last iterations.
   void refine(const Eigen::VectorXd& rhs, Eigen::VectorXd& dy) const;
   /// V += α dV with α reduced by 0.9 until every block of V has a Cholesky factor (≤ 30 tries).
-  bool take_step(BlockMatrix& V, const BlockMatrix& dV, double& alpha) const;
+  /// With `factors`, the symmetric blocks' factors of the new V are moved there.
+  bool take_step(BlockMatrix& V, const BlockMatrix& dV, double& alpha,
+                 std::vector<Eigen::LLT<Eigen::MatrixXd>>* factors = nullptr) const;
   std::optional<Result> check_termination(int k);
   Result finish(Status status, const std::string& message);
   /// Ends with the best iterate seen: optimal if it meets the tolerances, else
@@ -287,6 +397,9 @@ class Ipm {
   std::vector<Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>> nt_eig_;
   std::vector<Eigen::MatrixXd> nt_ws1_, nt_ws2_;         // workspaces of the NT products
   std::vector<Eigen::LLT<Eigen::MatrixXd>> chol_X_, chol_Z_;
+  // chol_X_, chol_Z_ are already the factors of the current X_, Z_ (left by the last step's
+  // take_step); cleared by factor_cones and wherever X_ or Z_ are replaced.
+  bool cones_factored_ = false;
   Residuals r_;
   Eigen::VectorXd AW_;       // A(Z⁻¹)
   Eigen::VectorXd AXRdW_;    // A(X Rd Z⁻¹) (HKM) or A(W Rd W) (NT)
@@ -305,6 +418,7 @@ class Ipm {
   // Workspaces of the operators (A*(·), sym(X T W), trial steps), sized in run().
   mutable BlockMatrix ws_At_, ws_second_, ws_trial_, ws_abs_;
   mutable std::vector<Eigen::MatrixXd> ws_TW_, ws_XTW_, ws_sym_;
+  mutable SparseColumns ws_sparse_;  // sym_product's sparse path
   // Per block: the sparse path of schur_operator (set up in run()).
   mutable std::vector<OperatorPattern> op_pattern_;
 };
@@ -461,6 +575,7 @@ bool Ipm::polish() {
   X_ = Xc;
   Z_ = Zc;
   r_ = rc;
+  cones_factored_ = false;
   return true;
 }
 
@@ -470,9 +585,12 @@ void Ipm::restore_best() {
   y_ = best_y_;
   Z_ = best_Z_;
   r_ = best_r_;
+  cones_factored_ = false;
 }
 
 bool Ipm::factor_cones() {
+  const bool reuse = cones_factored_;  // the same matrices, factored by the same code
+  cones_factored_ = false;
   for (std::size_t k = 0; k < p_.blocks.size(); ++k) {
     if (is_diag(k)) {
       if (!(X_.blocks[k].minCoeff() > 0) || !(Z_.blocks[k].minCoeff() > 0)) return false;
@@ -480,12 +598,12 @@ bool Ipm::factor_cones() {
       if (nt_) nt_W_.blocks[k] = X_.blocks[k].cwiseProduct(W_.blocks[k]).cwiseSqrt();
       continue;
     }
-    chol_X_[k].compute(X_.blocks[k]);
-    chol_Z_[k].compute(Z_.blocks[k]);
+    if (!reuse) {
+      chol_X_[k].compute(X_.blocks[k]);
+      chol_Z_[k].compute(Z_.blocks[k]);
+    }
     if (chol_X_[k].info() != Eigen::Success || chol_Z_[k].info() != Eigen::Success) return false;
-    W_.blocks[k].setIdentity();
-    chol_Z_[k].solveInPlace(W_.blocks[k]);
-    W_.blocks[k] = sym(W_.blocks[k]);
+    if (!inverse_from_factor(chol_Z_[k], W_.blocks[k])) return false;
     if (nt_ && !nt_scaling(k)) return false;
   }
   return true;
@@ -525,7 +643,7 @@ void Ipm::second_order_term(std::size_t k, const NewtonDirection& pred, Eigen::M
   const auto& dX = pred.dX.blocks[k];
   const auto& dZ = pred.dZ.blocks[k];
   if (!nt_) {
-    sym_product(dX, dZ, W_.blocks[k], ws_TW_[k], ws_XTW_[k], out);
+    sym_product(dX, dZ, W_.blocks[k], ws_TW_[k], ws_XTW_[k], out, &ws_sparse_);
     return;
   }
   const auto& G = nt_G_[k];
@@ -592,7 +710,7 @@ void Ipm::direction(double target, const NewtonDirection* pred, NewtonDirection&
     if (is_diag(k)) {
       d.dX.blocks[k] = target * W - X - L.cwiseProduct(d.dZ.blocks[k]).cwiseProduct(R);
     } else {
-      sym_product(L, d.dZ.blocks[k], R, ws_TW_[k], ws_XTW_[k], ws_sym_[k]);
+      sym_product(L, d.dZ.blocks[k], R, ws_TW_[k], ws_XTW_[k], ws_sym_[k], &ws_sparse_);
       d.dX.blocks[k] = target * W - X - ws_sym_[k];
     }
     if (pred != nullptr) d.dX.blocks[k] -= second.blocks[k];
@@ -811,7 +929,8 @@ double Ipm::max_step(const BlockMatrix& dV, bool primal) const {
   return step;
 }
 
-bool Ipm::take_step(BlockMatrix& V, const BlockMatrix& dV, double& alpha) const {
+bool Ipm::take_step(BlockMatrix& V, const BlockMatrix& dV, double& alpha,
+                    std::vector<Eigen::LLT<Eigen::MatrixXd>>* factors) const {
   for (int attempt = 0; attempt < 30; ++attempt, alpha *= 0.9) {
     bool ok = true;
     BlockMatrix& trial = ws_trial_;
@@ -827,6 +946,11 @@ bool Ipm::take_step(BlockMatrix& V, const BlockMatrix& dV, double& alpha) const 
     }
     if (ok) {
       V.blocks.swap(trial.blocks);
+      if (factors != nullptr) {
+        for (std::size_t k = 0; k < p_.blocks.size(); ++k) {
+          if (!is_diag(k)) std::swap((*factors)[k], step_llt_[k]);
+        }
+      }
       return true;
     }
   }
@@ -1196,9 +1320,13 @@ Result Ipm::run(Clock::time_point t0) {
         if (is_diag(b)) {
           XRdW.blocks[b] =
               left.blocks[b].cwiseProduct(r_.Rd.blocks[b]).cwiseProduct(right.blocks[b]);
+        } else if (op_pattern_[b].sparse && p_.blocks[b].size > kSparseProductMinSize) {
+          // Only A(·) of it is used: its entries on the A_i's pattern suffice.
+          pattern_sym_product(left.blocks[b], r_.Rd.blocks[b], right.blocks[b], op_pattern_[b],
+                              ws_TW_[b], XRdW.blocks[b], &ws_sparse_);
         } else {
           sym_product(left.blocks[b], r_.Rd.blocks[b], right.blocks[b], ws_TW_[b], ws_XTW_[b],
-                      XRdW.blocks[b]);
+                      XRdW.blocks[b], &ws_sparse_);
         }
       }
       op_.apply(XRdW, AXRdW_);
@@ -1286,7 +1414,8 @@ Result Ipm::run(Clock::time_point t0) {
     // iterate has a Cholesky factor, backtracking by 0.9 otherwise.
     double ap_taken = ap;
     double ad_taken = ad;
-    if (!take_step(X_, corr.dX, ap_taken) || !take_step(Z_, corr.dZ, ad_taken)) {
+    if (!take_step(X_, corr.dX, ap_taken, &chol_X_) ||
+        !take_step(Z_, corr.dZ, ad_taken, &chol_Z_)) {
       record(k, ap_taken, ad_taken, sigma);
       return finish_best(k,
                     "no step keeps X and Z positive definite");
@@ -1297,6 +1426,7 @@ Result Ipm::run(Clock::time_point t0) {
     last_ad_ = ad_taken;
     short_steps = std::max(ap_taken, ad_taken) < kShortStep ? short_steps + 1 : 0;
     y_ += ad_taken * corr.dy;
+    cones_factored_ = true;  // take_step left the factors of the new X and Z in chol_X_, chol_Z_
   }
 }
 
