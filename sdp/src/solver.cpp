@@ -263,25 +263,22 @@ void pattern_sym_product(const Eigen::MatrixXd& X, const Eigen::MatrixXd& T,
   sym_product_on_pattern(X, TW, op, out);
 }
 
-/// max(0, −λmin(V)) over all blocks, the value max(0, −min_eigenvalue(V)) gives. A block with
-/// a Cholesky factor of V − τI, τ = 1e3·n·eps·‖V‖_F, has λmin > τ, far above the error of the
-/// symmetric QR algorithm (a small multiple of n·eps·‖V‖₂): its λmin is positive and its
-/// eigenvalues are not needed.
+/// max(0, −λmin(V)) over all blocks (DIMACS err2/err4). A block with a Cholesky factor counts
+/// as 0: its λmin is at least −(the factorisation's backward error, a small multiple of
+/// n·eps·‖V‖₂), the same size as the error of an eigenvalue the symmetric QR algorithm
+/// computes, so that eigenvalue's sign would be rounding noise. Only blocks without one — not
+/// an iterate of the method, which keeps X and Z factorable — get their eigenvalues (an
+/// n = 1600 block's take seconds: qpG11).
 double negative_part_of_min_eigenvalue(const BlockMatrix& V, const std::vector<BlockSpec>& spec) {
   double lmin = kInf;
   Eigen::LLT<Eigen::MatrixXd> llt;
-  Eigen::MatrixXd shifted;
   for (std::size_t k = 0; k < V.blocks.size(); ++k) {
     const Eigen::MatrixXd& B = V.blocks[k];
     if (spec[k].kind == BlockKind::kDiagonal) {
       lmin = std::min(lmin, B.minCoeff());
       continue;
     }
-    const double tau = 1e3 * static_cast<double>(B.rows()) *
-                       std::numeric_limits<double>::epsilon() * B.norm();
-    shifted = B;
-    shifted.diagonal().array() -= tau;
-    llt.compute(shifted);
+    llt.compute(B);
     if (B.allFinite() && llt.info() == Eigen::Success) continue;
     const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(B, Eigen::EigenvaluesOnly);
     lmin = std::min(lmin, es.eigenvalues()(0));
