@@ -2,7 +2,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <random>
+#include <utility>
 
 #include <sdp/solver.hpp>
 
@@ -139,6 +142,67 @@ TEST(SolverTest, DenseAndCholmodBackendsAgree) {
   EXPECT_THAT(rc.info.schur_backend, testing::HasSubstr("cholmod"));
   EXPECT_THAT(rd.info.schur_backend, testing::HasSubstr("dense"));
   EXPECT_LE(rel_error(rd.info.primal_objective, rc.info.primal_objective), 1e-8);
+}
+
+/// The max-cut SDP of a random sparse graph on n vertices (min <−L/4, X>, diag X = 1) and its
+/// twin rotated by a random orthogonal Q (C' = Qᵀ C Q, A_i' = Qᵀ e_i e_iᵀ Q: every entry
+/// nonzero): the same optimal value.
+std::pair<sdp::Problem, sdp::Problem> maxcut_and_rotated_twin(Eigen::Index n, double edge_prob,
+                                                              std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(n, n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    for (Eigen::Index j = i + 1; j < n; ++j) {
+      if (u(rng) > edge_prob) continue;
+      const double w = 0.5 + u(rng);  // −L/4 for edge weight w
+      C(i, j) = C(j, i) = 0.25 * w;
+      C(i, i) -= 0.25 * w;
+      C(j, j) -= 0.25 * w;
+    }
+  }
+  const Eigen::MatrixXd Q = test::random_sdp::random_orthogonal(n, rng);
+  sdp::Problem sparse, dense;
+  for (sdp::Problem* p : {&sparse, &dense}) {
+    p->blocks = {sdp::BlockSpec{sdp::BlockKind::kSymmetric, n}};
+    p->b = Eigen::VectorXd::Ones(n);
+    p->A.resize(static_cast<std::size_t>(n));
+  }
+  test::random_sdp::add_dense(sparse.C, 0, C, false);
+  test::random_sdp::add_dense(dense.C, 0, Q.transpose() * C * Q, false);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    sparse.A[static_cast<std::size_t>(i)].add(0, i, i, 1.0);
+    const Eigen::VectorXd q = Q.row(i).transpose();
+    test::random_sdp::add_dense(dense.A[static_cast<std::size_t>(i)], 0, q * q.transpose(), false);
+  }
+  return {sparse, dense};
+}
+
+TEST(SolverTest, SparseLargeBlockAgreesWithItsRotatedDenseTwin) {
+  // Order 120 > 80 with a sparse C and diagonal A_i: the solver forms T W from T's nonzeros
+  // for T = Rd, dZ (they keep C's pattern) and A(X Rd W) on the diagonal only. The rotated
+  // twin has dense data and takes the dense products. Both must be optimal, certified from
+  // the data, with the same value.
+  const auto [sparse, dense] = maxcut_and_rotated_twin(120, 0.02, 5);
+  ASSERT_LE(sparse.C.nnz(), 120 * 120 / 32);  // the upper triangle: n²/16 in all
+  const sdp::Result rs = sdp::solve(sparse);
+  const sdp::Result rd = sdp::solve(dense);
+  for (const auto* r : {&rs, &rd}) {
+    ASSERT_EQ(r->status, sdp::Status::kOptimal) << r->info.message;
+    const auto c = test::certify::optimality(r == &rs ? sparse : dense, *r->solution);
+    EXPECT_LE(c.primal_infeasibility_rel, 1e-8);
+    EXPECT_LE(c.dual_infeasibility_rel, 1e-8);
+    EXPECT_LE(c.gap_rel, 1e-8);
+    EXPECT_LE(c.complementarity_rel, 1e-8 + 1e-10);
+    EXPECT_GE(std::min(c.min_eig_X, c.min_eig_Z), -1e-10);
+  }
+  // HKM's iterates are equivariant under X → QᵀXQ, Z → QᵀZQ and the starting point is a
+  // multiple of I for both: the two runs follow the same path up to rounding. A wrong sparse
+  // product still converges (the residuals are recomputed from the data every iteration) but
+  // takes another path: perturbing one entry of T W by 10 % took 32 iterations against 14.
+  EXPECT_NEAR(rs.info.iterations, rd.info.iterations, 1);
+  EXPECT_LE(rel_error(rs.info.primal_objective, rd.info.primal_objective), 2e-8);
+  EXPECT_LE(rel_error(rs.info.dual_objective, rd.info.dual_objective), 2e-8);
 }
 
 TEST(SolverTest, NtAndHkmDirectionsReachTheSameOptimum) {
