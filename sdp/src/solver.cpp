@@ -138,14 +138,12 @@ bool inverse_from_factor(const Eigen::LLT<Eigen::MatrixXd>& llt, Eigen::MatrixXd
   return true;
 }
 
-
 /// The nonzero entries of a matrix by columns (workspace of sym_product).
 struct SparseColumns {
   std::vector<Index> start;  // column j's entries are start[j] … start[j + 1] − 1
   std::vector<Index> row;
   std::vector<double> value;
 };
-
 
 /// Fills `s` with T's nonzero entries when there are at most T.size()/16 of them (then true);
 /// stops scanning, and returns false, as soon as there are more.
