@@ -1205,9 +1205,15 @@ Result Ipm::run(Clock::time_point t0) {
     // seen — μ halved. The second clause matters when both objectives shrink towards 0 with
     // μ: the relative gap stays ≈ 1 for many iterations although the method converges
     // (tests/data/placement/stepB_ms_tc1.dat-s: μ falls 1e3 → 6e-2 with the gap at 0.97).
+    // But not while the objective gap is more than 10× ⟨X, Z⟩ (relative, or the tolerance):
+    // then pobj − dobj = ⟨X, Z⟩ + ⟨X, Rd⟩ − yᵀRp is the residual terms', which a smaller μ
+    // does not reduce — the stall of the double-precision Newton system (hinf1: μ 1e-6 →
+    // 1e-9 with the gap at 7.9e-6 for six iterations before the end game started).
     const double feas = std::max(r_.pinf, r_.dinf) / s_.tol_feas_rel;
     best_feas = std::min(best_feas, feas);
-    const bool mu_progress = r_.mu < 0.5 * progress_mu && feas <= 10 * std::max(best_feas, 1.0);
+    const bool gap_follows_mu = r_.gap <= 10 * std::max(r_.xz_gap, s_.tol_gap_rel);
+    const bool mu_progress = r_.mu < 0.5 * progress_mu &&
+                             feas <= 10 * std::max(best_feas, 1.0) && gap_follows_mu;
     if (best_measure_ < 0.5 * best_merit || mu_progress) {
       best_merit = std::min(best_merit, best_measure_);
       progress_mu = std::min(progress_mu, r_.mu);
