@@ -152,13 +152,14 @@ SchurAssembler::SchurAssembler(const Problem& problem, std::size_t table_bytes)
   std::vector<Index> position(static_cast<std::size_t>(max_order), -1);
   for (Index i = 0; i < m_; ++i) {
     for (const auto& e : problem.A[static_cast<std::size_t>(i)].parts) {
-      ConstraintPart part;
+      ConstraintPart part(arena_.get());
       part.constraint = i;
-      part.ur = e.row;
-      part.uc = e.col;
-      part.uv = e.value;
+      part.ur.assign(e.row.begin(), e.row.end());
+      part.uc.assign(e.col.begin(), e.col.end());
+      part.uv.assign(e.value.begin(), e.value.end());
       if (problem.blocks[static_cast<std::size_t>(e.block)].kind == BlockKind::kDiagonal) {
-        part.fv = e.value;  // diagonal: the entry lists are the upper ones; no kernels
+        // diagonal: the entry lists are the upper ones; no kernels
+        part.fv.assign(e.value.begin(), e.value.end());
         plans_[static_cast<std::size_t>(e.block)].parts.push_back(std::move(part));
         continue;
       }

@@ -4,6 +4,8 @@
 // interior-point methods for semidefinite programming", Math. Prog. 79: strategies F1-F3).
 
 #include <array>
+#include <memory>
+#include <memory_resource>
 #include <vector>
 
 #include <sdp/problem.hpp>
@@ -14,31 +16,37 @@ namespace delaylmi::sdp::detail {
 /// One constraint's entries inside one block, expanded for the kernels (in a diagonal block
 /// only ur/uc/uv and fv, the same entries, are filled).
 struct ConstraintPart {
-  Index constraint = 0;      // global constraint index i
-  std::vector<Index> fr;     // full (both triangles) entry list: rows
-  std::vector<Index> fc;     //   columns
-  std::vector<double> fv;    //   values
-  std::vector<Index> ur;     // upper-triangle entries (as stored)
-  std::vector<Index> uc;
-  std::vector<double> uv;
-  std::vector<Index> support;     // K: sorted unique row/col indices
-  std::vector<Index> fr_local;    // fr mapped to positions in `support`
-  std::vector<Index> fc_local;    // fc mapped to positions in `support`
+  /// Every list from `arena` (the assembler's: a part's many small lists are allocated by
+  /// bumping a pointer and released all at once).
+  explicit ConstraintPart(std::pmr::memory_resource* arena)
+      : fr(arena), fc(arena), fv(arena), ur(arena), uc(arena), uv(arena), support(arena),
+        fr_local(arena), fc_local(arena), uo1(arena), uo2(arena), uw(arena), up(arena),
+        tptr(arena), tc(arena), tv(arena) {}
+  Index constraint = 0;                 // global constraint index i
+  std::pmr::vector<Index> fr;           // full (both triangles) entry list: rows
+  std::pmr::vector<Index> fc;           //   columns
+  std::pmr::vector<double> fv;          //   values
+  std::pmr::vector<Index> ur;           // upper-triangle entries (as stored)
+  std::pmr::vector<Index> uc;
+  std::pmr::vector<double> uv;
+  std::pmr::vector<Index> support;      // K: sorted unique row/col indices
+  std::pmr::vector<Index> fr_local;     // fr mapped to positions in `support`
+  std::pmr::vector<Index> fc_local;     // fc mapped to positions in `support`
   // <A, F> = Σ_t uw[t]·(F[uo1[t]] + F[uo2[t]]) over the upper-triangle entries, with column-major
   // offsets uo1 = (r, c), uo2 = (c, r) into an n×n F and uw = value, or value/2 on the diagonal
   // (uo1 = uo2 there; (v/2)·(F + F) rounds exactly like v·F).
-  std::vector<Index> uo1;
-  std::vector<Index> uo2;
-  std::vector<double> uw;
+  std::pmr::vector<Index> uo1;
+  std::pmr::vector<Index> uo2;
+  std::pmr::vector<double> uw;
   // Row of each upper-triangle entry in the block's table of F1 products (BlockPlan::pos_o1):
   // <A, F> = Σ_t uw[t]·S[up[t]] with S[p] = F[pos_o1[p]] + F[pos_o2[p]].
-  std::vector<Index> up;
+  std::pmr::vector<Index> up;
   // The full entry list grouped by fr_local (stable: each group in entry order), for F1's
   // (A W)ᵀ[:, K]: column s gets Σ tv[e]·W[:, tc[e]] over e in [tptr[s], tptr[s+1]). Only for
   // F1 parts with full_support in blocks of order ≤ 64 (the others take one axpy per entry).
-  std::vector<Index> tptr;
-  std::vector<Index> tc;
-  std::vector<double> tv;
+  std::pmr::vector<Index> tptr;
+  std::pmr::vector<Index> tc;
+  std::pmr::vector<double> tv;
   bool full_support = false;  // support == 0..n−1 (then X[:, K] is X)
 };
 
@@ -94,6 +102,12 @@ class SchurAssembler {
 
  private:
   Index m_ = 0;
+  // The parts' lists: tens of thousands of small vectors on problems with many small blocks
+  // (SDPLIB truss2: ≈ 7 000 allocations, 10 % of its instructions in building and freeing
+  // them). Declared before plans_, so destroyed after them; held by pointer, so a moved
+  // assembler's parts keep a valid resource.
+  std::unique_ptr<std::pmr::monotonic_buffer_resource> arena_ =
+      std::make_unique<std::pmr::monotonic_buffer_resource>();
   std::vector<BlockPlan> plans_;
   mutable AssemblyWork work_;  // workspace of assemble() (so: one thread at a time)
   double density_ = 1.0;
