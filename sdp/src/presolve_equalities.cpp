@@ -341,8 +341,10 @@ void split_on_rows(const EliminatedEquality& step, double lambda, BlockMatrix& X
 
 EqualityPresolve presolve_equalities(const Problem& original) {
   EqualityPresolve pre;
-  pre.reduced = original;
   std::vector<Pair> pairs = find_pairs(original);
+  // Nothing to eliminate (most problems): no copy of the data, `reduced` stays empty.
+  if (pairs.empty()) return pre;
+  pre.reduced = original;
   for (std::size_t s = 0; s < pairs.size(); ++s) {
     EliminatedEquality step;
     if (!eliminate(pre.reduced, pairs[s], step, pre.objective_offset)) continue;

@@ -41,7 +41,8 @@ struct EqualityPresolve {
 };
 
 /// Finds exact negated LP row pairs and eliminates them (at most one variable each). Returns
-/// an empty presolve (reduced = original) when there is none. Rows whose a is zero are left
+/// an empty presolve when there is none (then `reduced` is either left empty — no pair found,
+/// the data are not copied — or a copy of the original: the original problem applies). Rows whose a is zero are left
 /// alone (0 = c is either redundant or infeasible: the IPM and its certificates handle it), and
 /// so is a pair whose removal would leave no block at all. Pairs are found once, on
 /// `original`, by sorting per-row signatures; the eliminations then run one after the other,

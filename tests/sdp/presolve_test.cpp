@@ -126,28 +126,6 @@ VectorXd random_vector(Index n, std::mt19937_64& rng) {
   return v;
 }
 
-void expect_same_matrix(const sdp::SparseSymMatrix& x, const sdp::SparseSymMatrix& z) {
-  ASSERT_EQ(x.parts.size(), z.parts.size());
-  for (std::size_t t = 0; t < x.parts.size(); ++t) {
-    EXPECT_EQ(x.parts[t].block, z.parts[t].block);
-    EXPECT_EQ(x.parts[t].row, z.parts[t].row);
-    EXPECT_EQ(x.parts[t].col, z.parts[t].col);
-    EXPECT_EQ(x.parts[t].value, z.parts[t].value);
-  }
-}
-
-void expect_same_problem(const sdp::Problem& x, const sdp::Problem& z) {
-  ASSERT_EQ(x.blocks.size(), z.blocks.size());
-  for (std::size_t k = 0; k < x.blocks.size(); ++k) {
-    EXPECT_EQ(x.blocks[k].kind, z.blocks[k].kind);
-    EXPECT_EQ(x.blocks[k].size, z.blocks[k].size);
-  }
-  expect_same_matrix(x.C, z.C);
-  ASSERT_EQ(x.A.size(), z.A.size());
-  for (std::size_t i = 0; i < x.A.size(); ++i) expect_same_matrix(x.A[i], z.A[i]);
-  EXPECT_EQ(x.b, z.b);
-}
-
 /// Solves the reduced problem, expands, and certifies the point on the original problem.
 ///
 /// The map keeps the absolute residuals and gap (‖A(X) − b‖ = ‖A'(X') − b'‖, the dual
@@ -485,8 +463,10 @@ TEST(PresolveTest, NoPairsLeavesTheProblemAlone) {
     const EqualityPresolve pre = presolve_equalities(planted.problem);
     EXPECT_TRUE(pre.empty());
     EXPECT_EQ(pre.objective_offset, 0.0);
-    expect_same_problem(pre.reduced, planted.problem);
-    const sdp::Result r = sdp::solve(pre.reduced);
+    // Not copied: with no pair the original problem applies, and expanding is the identity.
+    EXPECT_TRUE(pre.reduced.blocks.empty());
+    EXPECT_EQ(pre.reduced.num_constraints(), 0);
+    const sdp::Result r = sdp::solve(planted.problem);
     ASSERT_EQ(r.status, sdp::Status::kOptimal) << r.info.message;
     const sdp::Solution s = expand_solution(pre, planted.problem, *r.solution);
     EXPECT_EQ(s.y, r.solution->y);
