@@ -545,7 +545,14 @@ class SdpaParser {
       const Index blk = entries_[k].block;
       BlockEntries part;
       part.block = blk;
-      for (; k < entries_.size() && entries_[k].matrix == mat && entries_[k].block == blk; ++k) {
+      std::size_t end = k;  // this (matrix, block)'s entries are [k, end): one allocation each
+      while (end < entries_.size() && entries_[end].matrix == mat && entries_[end].block == blk) {
+        ++end;
+      }
+      part.row.reserve(end - k);
+      part.col.reserve(end - k);
+      part.value.reserve(end - k);
+      for (; k < end; ++k) {
         const RawEntry& e = entries_[k];
         if (e.value == 0.0) continue;
         part.row.push_back(e.row);

@@ -134,7 +134,14 @@ bool inverse_from_factor(const Eigen::LLT<Eigen::MatrixXd>& llt, Eigen::MatrixXd
 #endif
   W.setIdentity(n, n);
   llt.solveInPlace(W);
-  W = sym(W);
+  // (W + Wᵀ)/2 in place: the same two sums as sym(W) (addition commutes), no temporary.
+  for (Index j = 0; j < n; ++j) {
+    for (Index i = j; i < n; ++i) {
+      const double v = 0.5 * (W(i, j) + W(j, i));
+      W(i, j) = v;
+      W(j, i) = v;
+    }
+  }
   return true;
 }
 
@@ -315,8 +322,15 @@ class Ipm {
   void initial_point();
   /// From now on the NT direction (its scaling computed by factor_cones; workspaces sized).
   void enable_nt();
+  /// r := the residuals of (X, y, Z); r's storage is reused (no allocation once sized).
+  void residuals(const BlockMatrix& X, const Eigen::VectorXd& y, const BlockMatrix& Z,
+                 Residuals& r) const;
   [[nodiscard]] Residuals residuals(const BlockMatrix& X, const Eigen::VectorXd& y,
-                                    const BlockMatrix& Z) const;
+                                    const BlockMatrix& Z) const {
+    Residuals r;
+    residuals(X, y, Z, r);
+    return r;
+  }
   /// max(gap/tol, xz_gap/tol, pinf/tol, dinf/tol): ≤ 1 iff optimal to tolerance.
   [[nodiscard]] double measure(const Residuals& r) const;
   /// Keeps the iterate with the smallest measure (CSDP keeps its best solution the same way).
@@ -412,6 +426,9 @@ class Ipm {
   mutable std::size_t last_binding_[2] = {0, 0};  // block that bound the last primal/dual step
   // Workspaces of the operators (A*(·), sym(X T W), trial steps), sized in run().
   mutable BlockMatrix ws_At_, ws_second_, ws_trial_, ws_abs_;
+  mutable Eigen::VectorXd ws_ax_abs_;  // residuals(): ⟨|A_i|, |X|⟩
+  BlockMatrix ws_Xa_, ws_Za_;          // the affine-scaling point tested in run()
+  Residuals ws_ra_;                    //   and its residuals
   mutable std::vector<Eigen::MatrixXd> ws_TW_, ws_XTW_, ws_sym_;
   mutable SparseColumns ws_sparse_;  // sym_product's sparse path
   // Per block: the sparse path of schur_operator (set up in run()).
@@ -456,10 +473,10 @@ void Ipm::initial_point() {
   y_ = Eigen::VectorXd::Zero(p_.num_constraints());
 }
 
-Residuals Ipm::residuals(const BlockMatrix& X, const Eigen::VectorXd& y,
-                         const BlockMatrix& Z) const {
-  Residuals r;
-  r.Rp = p_.b - op_.apply(X);
+void Ipm::residuals(const BlockMatrix& X, const Eigen::VectorXd& y, const BlockMatrix& Z,
+                    Residuals& r) const {
+  op_.apply(X, r.Rp);
+  r.Rp = p_.b - r.Rp;
   BlockMatrix& Aty = ws_At_;
   op_.adjoint(y, Aty);
   r.Rd = C_;
@@ -482,7 +499,7 @@ Residuals Ipm::residuals(const BlockMatrix& X, const Eigen::VectorXd& y,
   // C − Z) the computed residual can be 0 while the same point evaluated in another order
   // misses by 4e-4: such a point must not be called optimal.
   constexpr double eps = std::numeric_limits<double>::epsilon();
-  Eigen::VectorXd ax_abs;
+  Eigen::VectorXd& ax_abs = ws_ax_abs_;
   BlockMatrix& aty_abs = ws_abs_;
   op_.absolute_sums(X, y, ax_abs, aty_abs);
   double cx_abs = 0;
@@ -506,7 +523,6 @@ Residuals Ipm::residuals(const BlockMatrix& X, const Eigen::VectorXd& y,
       std::max(r.dinf, r.dinf_floor) <= s_.tol_feas_rel) {
     r.xz_gap = std::abs(accurate_inner(X, Z)) / denom;
   }
-  return r;
 }
 
 double Ipm::measure(const Residuals& r) const {
@@ -1190,7 +1206,7 @@ Result Ipm::run(Clock::time_point t0) {
   bool extended_tried = false;  // the switch to the double-double system was considered
   for (int k = 0;; ++k) {
     iterations_ = k;
-    r_ = residuals(X_, y_, Z_);
+    residuals(X_, y_, Z_, r_);
     consider_best(X_, y_, Z_, r_);
     if (best_measure_ < 1e3 && !(measure(r_) <= 1.0) && polish()) {
       iterations_ = k;
@@ -1352,13 +1368,16 @@ Result Ipm::run(Clock::time_point t0) {
     // The affine-scaling point itself may already be optimal to tolerance (checked once the
     // iterates are close: its residuals cost two operator applications).
     if (best_measure_ < 1e4) {
-      BlockMatrix Xa = X_;
-      BlockMatrix Za = Z_;
+      BlockMatrix& Xa = ws_Xa_;  // copies into kept storage (no allocation once sized)
+      BlockMatrix& Za = ws_Za_;
+      Xa = X_;
+      Za = Z_;
       double ap_t = std::min(1.0, s_.max_step_fraction * ap_max_aff);
       double ad_t = std::min(1.0, s_.max_step_fraction * ad_max_aff);
       if (take_step(Xa, pred.dX, ap_t) && take_step(Za, pred.dZ, ad_t)) {
         const Eigen::VectorXd ya = y_ + ad_t * pred.dy;
-        const Residuals ra = residuals(Xa, ya, Za);
+        Residuals& ra = ws_ra_;
+        residuals(Xa, ya, Za, ra);
         consider_best(Xa, ya, Za, ra);
         if (measure(ra) <= 1.0) {
           X_ = std::move(Xa);
