@@ -428,7 +428,8 @@ class Ipm {
   mutable BlockMatrix ws_At_, ws_second_, ws_trial_, ws_abs_;
   mutable Eigen::VectorXd ws_ax_abs_;  // residuals(): ⟨|A_i|, |X|⟩
   BlockMatrix ws_Xa_, ws_Za_;          // the affine-scaling point tested in run()
-  Residuals ws_ra_;                    //   and its residuals
+  Residuals ws_ra_;                    //   and its residuals (also polish()'s)
+  BlockMatrix ws_Xp_, ws_Zp_, ws_polish_;  // polish(): the corrected X, Z; A*(·)
   mutable std::vector<Eigen::MatrixXd> ws_TW_, ws_XTW_, ws_sym_;
   mutable SparseColumns ws_sparse_;  // sym_product's sparse path
   // Per block: the sparse path of schur_operator (set up in run()).
@@ -551,7 +552,12 @@ bool Ipm::polish() {
   // them directly: X' = X + A*(G⁻¹ Rp) has A(X') = b (least-squares correction with the Gram
   // matrix), Z' = C − A*(y) has no dual residual. Accepted only if X' and Z' stay positive
   // definite; the residuals are then recomputed from scratch like for any iterate.
-  BlockMatrix Xp = X_;
+  // In kept workspaces (polish runs every iteration near the optimum); op_.adjoint sums as
+  // apply_At does, to the bit.
+  BlockMatrix& Xp = ws_Xp_;
+  BlockMatrix& Zp = ws_Zp_;
+  BlockMatrix& T = ws_polish_;
+  Xp = X_;
   if (gram_ok_ && r_.pinf > 0) {
     Eigen::VectorXd d = r_.Rp;
     if (gram_dense_) {
@@ -559,17 +565,17 @@ bool Ipm::polish() {
     } else {
       gram_solver_->solve(d);
     }
-    const BlockMatrix corr = apply_At(p_, d);
-    for (std::size_t k = 0; k < p_.blocks.size(); ++k) Xp.blocks[k] += corr.blocks[k];
+    op_.adjoint(d, T);
+    for (std::size_t k = 0; k < p_.blocks.size(); ++k) Xp.blocks[k] += T.blocks[k];
   }
-  BlockMatrix Zp = C_;
-  const BlockMatrix Aty = apply_At(p_, y_);
-  for (std::size_t k = 0; k < p_.blocks.size(); ++k) Zp.blocks[k] -= Aty.blocks[k];
+  Zp = C_;
+  op_.adjoint(y_, T);
+  for (std::size_t k = 0; k < p_.blocks.size(); ++k) Zp.blocks[k] -= T.blocks[k];
   auto positive_definite = [&](const BlockMatrix& V) {
     for (std::size_t k = 0; k < p_.blocks.size(); ++k) {
       if (is_diag(k)) {
         if (!(V.blocks[k].minCoeff() > 0)) return false;
-      } else if (Eigen::LLT<Eigen::MatrixXd>(V.blocks[k]).info() != Eigen::Success) {
+      } else if (step_llt_[k].compute(V.blocks[k]).info() != Eigen::Success) {
         return false;
       }
     }
@@ -580,7 +586,8 @@ bool Ipm::polish() {
   if (!x_ok && !z_ok) return false;
   const BlockMatrix& Xc = x_ok ? Xp : X_;
   const BlockMatrix& Zc = z_ok ? Zp : Z_;
-  const Residuals rc = residuals(Xc, y_, Zc);
+  Residuals& rc = ws_ra_;
+  residuals(Xc, y_, Zc, rc);
   consider_best(Xc, y_, Zc, rc);
   if (!(measure(rc) <= 1.0)) return false;
   X_ = Xc;
@@ -1189,6 +1196,7 @@ Result Ipm::run(Clock::time_point t0) {
   ws_second_ = zeros(p_.blocks);
   ws_trial_ = zeros(p_.blocks);
   ws_abs_ = zeros(p_.blocks);
+  ws_polish_ = zeros(p_.blocks);  // op_.adjoint writes into a sized block matrix
   ws_TW_.resize(p_.blocks.size());
   ws_XTW_.resize(p_.blocks.size());
   ws_sym_.resize(p_.blocks.size());
