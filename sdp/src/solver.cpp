@@ -325,12 +325,6 @@ class Ipm {
   /// r := the residuals of (X, y, Z); r's storage is reused (no allocation once sized).
   void residuals(const BlockMatrix& X, const Eigen::VectorXd& y, const BlockMatrix& Z,
                  Residuals& r) const;
-  [[nodiscard]] Residuals residuals(const BlockMatrix& X, const Eigen::VectorXd& y,
-                                    const BlockMatrix& Z) const {
-    Residuals r;
-    residuals(X, y, Z, r);
-    return r;
-  }
   /// max(gap/tol, xz_gap/tol, pinf/tol, dinf/tol): ≤ 1 iff optimal to tolerance.
   [[nodiscard]] double measure(const Residuals& r) const;
   /// Keeps the iterate with the smallest measure (CSDP keeps its best solution the same way).
