@@ -115,6 +115,18 @@ double accurate_inner(const BlockMatrix& X, const BlockMatrix& Z) {
 /// Symmetric part (M + Mᵀ)/2.
 Eigen::MatrixXd sym(const Eigen::MatrixXd& M) { return 0.5 * (M + M.transpose()); }
 
+/// M := sym(M) in place, without sym's temporary: the same (a + b)/2 per pair of entries
+/// (addition commutes), so the same bits.
+void symmetrize(Eigen::MatrixXd& M) {
+  for (Index j = 0; j < M.cols(); ++j) {
+    for (Index i = j; i < M.rows(); ++i) {
+      const double v = 0.5 * (M(i, j) + M(j, i));
+      M(i, j) = v;
+      M(j, i) = v;
+    }
+  }
+}
+
 /// W := V⁻¹ from V = L Lᵀ, exactly symmetric. Blocks above kSparseProductMinSize, where Eigen
 /// goes through BLAS (EIGEN_USE_BLAS), by LAPACK's dpotri (L⁻¹, then L⁻ᵀ L⁻¹: (2/3)n³
 /// operations); else — and in the sanitizer build — by two triangular solves on the identity
@@ -134,14 +146,7 @@ bool inverse_from_factor(const Eigen::LLT<Eigen::MatrixXd>& llt, Eigen::MatrixXd
 #endif
   W.setIdentity(n, n);
   llt.solveInPlace(W);
-  // (W + Wᵀ)/2 in place: the same two sums as sym(W) (addition commutes), no temporary.
-  for (Index j = 0; j < n; ++j) {
-    for (Index i = j; i < n; ++i) {
-      const double v = 0.5 * (W(i, j) + W(j, i));
-      W(i, j) = v;
-      W(j, i) = v;
-    }
-  }
+  symmetrize(W);
   return true;
 }
 
