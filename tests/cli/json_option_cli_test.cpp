@@ -1,6 +1,8 @@
 // `--json PATH` of every command: an unwritable path is an invalid-input error found when the
 // command line is parsed (before any work; it used to abort the program after the work),
-// a new path is not left behind by the check, and '-' writes the JSON to stdout.
+// a new path is not left behind by the check, '-' writes the JSON to stdout, and an existing
+// longer file is replaced whole (the writer overwrites in place and cuts to length).
+#include <fstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -46,6 +48,24 @@ TEST_F(JsonOptionCliTest, CheckLeavesNoFileBehindAndDashWritesToStdout) {
   ASSERT_EQ(run("sdp solve '" + sdp + "' --quiet --json -"), 0);
   const auto j = nlohmann::json::parse(read(dir_ / "stdout"));
   EXPECT_EQ(j["status"], "optimal");
+}
+
+TEST_F(JsonOptionCliTest, ExistingFileIsReplacedWholeNotOnlyItsStart) {
+  const std::string sdp = std::string(DELAYLMI_TEST_DATA_DIR) + "/sdplib/theta1.dat-s";
+  const fs::path out = dir_ / "old.json";
+  {
+    std::ofstream old(out);
+    old << std::string(100000, 'x');  // longer than the result: a left-over tail breaks parsing
+  }
+  ASSERT_EQ(run("sdp solve '" + sdp + "' --quiet --json '" + out.string() + "'"), 0);
+  const std::string text = read(out);
+  EXPECT_EQ(text.find("xxxx"), std::string::npos);
+  const auto j = nlohmann::json::parse(text);
+  EXPECT_EQ(j["status"], "optimal");
+  EXPECT_EQ(fs::file_size(out), text.size());
+  // And a second, shorter or equal, rewrite of the same file parses too.
+  ASSERT_EQ(run("sdp solve '" + sdp + "' --quiet --json '" + out.string() + "'"), 0);
+  EXPECT_EQ(nlohmann::json::parse(read(out))["iterations"], j["iterations"]);
 }
 
 }  // namespace
