@@ -7,7 +7,6 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <system_error>
 
@@ -25,13 +24,22 @@ CLI::Option* add_json_option(CLI::App* cmd, std::string& path, const std::string
             std::error_code ec;
             const bool existed = std::filesystem::exists(p, ec);
             if (existed && std::filesystem::is_directory(p, ec)) return "is a directory";
-            {
-              std::ofstream probe(p, std::ios::app);
-              if (!probe) {
+            // An existing file: opened for appending (which changes nothing). A new one: its
+            // directory must let us create it — checked without creating the file (a probe
+            // file created and removed again costs ≈ 0.1 ms, a tenth of a small solve).
+            if (existed) {
+              const int fd = ::open(p.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+              if (fd < 0) {
                 return fmt::format("cannot open {} for writing ({})", p, std::strerror(errno));
               }
+              ::close(fd);
+              return {};
             }
-            if (!existed) std::filesystem::remove(p, ec);
+            std::string dir = std::filesystem::path(p).parent_path().string();
+            if (dir.empty()) dir = ".";
+            if (::faccessat(AT_FDCWD, dir.c_str(), W_OK | X_OK, AT_EACCESS) != 0) {
+              return fmt::format("cannot open {} for writing ({})", p, std::strerror(errno));
+            }
             return {};
           },
           "PATH", "writable"));

@@ -9,8 +9,9 @@
 namespace delaylmi::cli {
 
 /// Adds `--json PATH` to `cmd` ('-': stdout). The path is checked when the command line is
-/// parsed — its file can be opened for writing (a file that did not exist is removed again) —
-/// so a bad path is an invalid-input error (exit 2) before any work, not a loss at the end.
+/// parsed — an existing file can be opened for writing, a new one's directory lets us create
+/// it (checked without creating the file) — so a bad path is an invalid-input error (exit 2)
+/// before any work, not a loss at the end.
 CLI::Option* add_json_option(CLI::App* cmd, std::string& path, const std::string& what);
 
 /// Writes `j` (indented): nothing for an empty path, stdout for "-", else the file. If the file
