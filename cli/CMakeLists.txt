@@ -15,3 +15,8 @@ if(DELAYLMI_STATIC_RUNTIME)
 endif()
 # Bundled data the main job reads (SDPLIB instances), found relative to the source tree.
 target_compile_definitions(delaylmi PRIVATE DELAYLMI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# One translation unit for the whole program (CMake's unity build): CLI11's headers define
+# eight validator objects per translation unit, constructed before main() in each — nine
+# command files took ≈ 0.3 ms of start-up on their own (a page fault per file's code, data and
+# heap), ≈ 5 % of a small SDP's wall time.
+set_target_properties(delaylmi PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)

@@ -27,10 +27,6 @@ namespace rc = analysis::receptance;
 namespace pl = analysis::placement;
 namespace flexarm = problems::flexarm;
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
 struct SpecReference {
   double alpha;  // certified α of the spec's LMI design
   double decay;  // its true decay rate

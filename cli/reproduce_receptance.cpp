@@ -28,7 +28,8 @@ namespace rc = analysis::receptance;
 namespace flexarm = problems::flexarm;
 using cd = std::complex<double>;
 
-std::string show(cd s) {
+// (Three decimals and ±: the table's format; gain_report.hpp's show() prints four and the sign.)
+std::string show_root(cd s) {
   if (s.imag() == 0) return fmt::format("{:.3f}", s.real());
   return fmt::format("{:.3f}±{:.3f}j", s.real(), std::abs(s.imag()));
 }
@@ -38,7 +39,7 @@ std::string show_roots(const rc::Spectrum& s) {
   std::string out;
   for (const auto& r : s.roots) {
     if (r.s.imag() < 0) continue;
-    out += (out.empty() ? "" : ", ") + show(r.s);
+    out += (out.empty() ? "" : ", ") + show_root(r.s);
   }
   return out;
 }
@@ -167,7 +168,7 @@ std::vector<ReproRow> receptance_rows(const ReproOptions& options) {
         m.max_abs);
     if (!m.extra.empty()) {
       std::string e;
-      for (const cd x : m.extra) e += (e.empty() ? "" : ", ") + show(x);
+      for (const cd x : m.extra) e += (e.empty() ? "" : ", ") + show_root(x);
       r.note +=
           fmt::format("; not in the paper's table: {} (spec §6: latent roots omitted there)", e);
     }
@@ -181,7 +182,7 @@ std::vector<ReproRow> receptance_rows(const ReproOptions& options) {
     std::vector<cd> p = rc::open_loop_poles(ctx.system);
     std::sort(p.begin(), p.end(), [](cd a, cd b) { return std::abs(a) < std::abs(b); });
     for (const cd q : p) {
-      if (q.imag() > 0) r.computed += (r.computed.empty() ? "" : ", ") + show(q);
+      if (q.imag() > 0) r.computed += (r.computed.empty() ? "" : ", ") + show_root(q);
     }
     double worst = 0;
     for (const cd q : parse_published_roots(r.published)) {
@@ -310,7 +311,7 @@ std::vector<ReproRow> receptance_rows(const ReproOptions& options) {
     r.published = ctx.data.delay_neglecting_published;
     r.computed = fmt::format("k = {}; rightmost {}: {}",
                              show_gain(a.k0, 4),
-                             show(s.roots.front().s),
+                             show_root(s.roots.front().s),
                              s.stable() ? "stable" : "unstable");
     r.status = s.stable() ? "differs" : "ok";
     r.note = "Sec. 4.2.1 remark";

@@ -5,11 +5,17 @@
 /// in `published` come from problems/ data with their printed digits, `computed` is always
 /// computed in this run.
 
+#include <chrono>
 #include <complex>
 #include <string>
 #include <vector>
 
 namespace delaylmi::cli {
+
+/// Wall seconds since t0 (the `seconds` column).
+inline double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
 
 struct ReproRow {
   std::string group;      // "SDPLIB", "teleoperation", ...

@@ -21,10 +21,6 @@ namespace tp = problems::teleoperation;
 
 constexpr const char* kNotReproducible = "not reproducible from the printed theorem (spec §11)";
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
 }  // namespace
 
 std::vector<ReproRow> teleop_rows(const ReproOptions& options) {
