@@ -12,6 +12,7 @@
 // and vectorising these element-wise loops reorders no operation.
 #if (defined(__GNUC__) || defined(__clang__)) && defined(__x86_64__)
 #define DELAYLMI_EXTENDED_FMA_CLONE 1
+#include <cpuid.h>
 #endif
 
 namespace delaylmi::sdp::detail {
@@ -436,8 +437,21 @@ inline void solve_body(const Problem& prob, const std::vector<std::vector<Part>>
     BlockMatrix& dZ) {
   solve_body(prob, parts, Ch, Cl, L, R, W, X, Rd, second, target, dy, dX, dZ);
 }
+/// AVX2 and FMA usable: the CPU has them (CPUID) and the OS saves the AVX registers (XGETBV,
+/// XCR0 bits 1 and 2) — what __builtin_cpu_supports("avx2"/"fma") checks, without that builtin:
+/// it links libgcc's CPU-model constructor, which runs at every process start whether or not
+/// the end game ever does (≈ 0.1 ms on the virtual machines here, where CPUID traps).
 bool cpu_has_fma() {
-  static const bool has = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  static const bool has = [] {
+    unsigned a = 0, b = 0, c = 0, d = 0;
+    if (__get_cpuid(1, &a, &b, &c, &d) == 0) return false;
+    if ((c & bit_FMA) == 0 || (c & bit_AVX) == 0 || (c & bit_OSXSAVE) == 0) return false;
+    unsigned xcr0 = 0, xcr0_high = 0;
+    __asm__("xgetbv" : "=a"(xcr0), "=d"(xcr0_high) : "c"(0));
+    if ((xcr0 & 0x6U) != 0x6U) return false;
+    if (__get_cpuid_count(7, 0, &a, &b, &c, &d) == 0) return false;
+    return (b & bit_AVX2) != 0;
+  }();
   return has;
 }
 #endif

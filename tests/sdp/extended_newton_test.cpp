@@ -319,6 +319,17 @@ TEST(ExtendedNewton, LargerSystemMatchesTheDoubleOne) {
   }
 }
 
+// The run-time check of the AVX2+FMA kernels (its own CPUID/XGETBV test, so that the program
+// does not link libgcc's start-up CPU-model constructor) agrees with the compiler's builtin.
+TEST(ExtendedNewton, FmaDetectionAgreesWithTheCompilersBuiltin) {
+#if (defined(__GNUC__) || defined(__clang__)) && defined(__x86_64__)
+  const bool builtin = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  EXPECT_EQ(sdp::detail::ExtendedNewton::fma_kernels_available(), builtin);
+#else
+  EXPECT_FALSE(sdp::detail::ExtendedNewton::fma_kernels_available());
+#endif
+}
+
 // The AVX2+FMA kernels and the baseline ones give the same bits (exactly rounded fma either
 // way, no contraction, no reordering): the solver's results do not depend on the CPU.
 TEST(ExtendedNewton, FmaKernelsGiveTheBaselineNumbersBitForBit) {
