@@ -144,7 +144,7 @@ std::vector<ReproRow> receptance_rows(const ReproOptions& options) {
       r.note = e.what();
     }
     r.group = "receptance";
-    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    r.seconds = seconds_since(t0);
     rows.push_back(r);
   };
   const Context ctx;

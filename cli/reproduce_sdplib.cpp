@@ -74,7 +74,7 @@ std::vector<ReproRow> sdplib_rows(const ReproOptions& options) {
       const sdp::Problem p = sdp::read_sdpa(sdplib_dir() / (name + ".dat-s"));
       const sdp::Result r = sdp::solve(p);
       const sdp::SdpaReport rep = sdp::to_sdpa_convention(r);
-      row.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      row.seconds = seconds_since(t0);
       if (infeasible_expected) {
         row.computed = rep.status;
         row.status = rep.status == it->second.infeasible ? "ok" : "failed";

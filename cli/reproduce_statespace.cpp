@@ -120,7 +120,7 @@ template <typename F>
 double timed(F&& f) {
   const auto t0 = std::chrono::steady_clock::now();
   f();
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return seconds_since(t0);
 }
 
 std::vector<double> entries(const Eigen::MatrixXd& M) { return {M.data(), M.data() + M.size()}; }
