@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <cstring>
 
 // The kernels below (the bodies of factor() and solve()) are compiled twice on x86-64 with GCC
 // or Clang: for baseline x86-64, and — chosen at run time when the CPU has them — with AVX2
@@ -73,51 +74,189 @@ inline void add_exact_products(Index n, double a, const double* __restrict x,
   }
 }
 
-/// y[i] −= x[i]·f (x, f double-double), n entries.
-inline void sub_scaled(Index n, const double* __restrict xh, const double* __restrict xl,
-                       const DD& f, double* __restrict yh, double* __restrict yl) {
-  for (Index i = 0; i < n; ++i) {
-    const DD r = DD(yh[i], yl[i]) - DD(xh[i], xl[i]) * f;
+/// (h, l) −= x·f for x = xh + xl, f = fh + fl, with h + l an unnormalised double-double
+/// accumulator: the high part by an error-free subtraction (two-sum), its error and the
+/// product's error (one FMA, plus the cross terms) added to l, without renormalising — the
+/// accumulation of Ogita, Rump and Oishi's Dot2 (2005) with double-double terms. Each call
+/// adds a rounding error of at most ≈ 2u·|error terms| ≈ 2u²·(|h| + |x·f|) to l (u = 2⁻⁵³):
+/// the same order as a renormalised double-double subtraction, at less than half its
+/// operations. two_sum(h, l) (not quick_two_sum: after cancellation |l| may exceed |h|)
+/// gives the normalised value. Written once for T = double and T = V4 (four lanes).
+template <class T>
+inline void sub_product_unnormalised(T& h, T& l, const T& xh, const T& xl, const T& fh,
+                                     const T& fl);
+/// (h, l) += x·f for a double x (f double-double), the same way.
+template <class T>
+inline void add_product_unnormalised(T& h, T& l, const T& x, const T& fh, const T& fl);
+
+/// Four doubles as one value of GCC's/Clang's vector extension: +, −, × element-wise (one
+/// AVX instruction in the AVX2+FMA build, two SSE2 ones in the baseline build); the FMA
+/// element by element with std::fma (one vfmadd instruction in the AVX2+FMA build). Passed by
+/// reference only (no 32-byte vector in any call's ABI).
+using V4 = double __attribute__((vector_size(32)));
+inline void fma4(const V4& a, const V4& b, const V4& c, V4& out) {
+  for (int k = 0; k < 4; ++k) out[k] = std::fma(a[k], b[k], c[k]);
+}
+inline void fma4(double a, double b, double c, double& out) { out = std::fma(a, b, c); }
+inline void load4(const double* p, V4& v) { std::memcpy(&v, p, sizeof v); }
+inline void store4(double* p, const V4& v) { std::memcpy(p, &v, sizeof v); }
+inline void splat4(double d, V4& v) { v = V4{d, d, d, d}; }
+/// (h, l) := two_sum(h, l), lane by lane.
+inline void normalise4(V4& h, V4& l) {
+  const V4 s = h + l;
+  const V4 bb = s - h;
+  l = (h - (s - bb)) + (l - bb);
+  h = s;
+}
+
+template <class T>
+inline void sub_product_unnormalised(T& h, T& l, const T& xh, const T& xl, const T& fh,
+                                     const T& fl) {
+  const T p = xh * fh;
+  T e{};
+  fma4(xh, fh, -p, e);
+  fma4(xh, fl, e, e);
+  fma4(xl, fh, e, e);
+  const T s = h - p;
+  const T bb = s - h;
+  l += ((h - (s - bb)) - (p + bb)) - e;
+  h = s;
+}
+template <class T>
+inline void add_product_unnormalised(T& h, T& l, const T& x, const T& fh, const T& fl) {
+  const T p = x * fh;
+  T e{};
+  fma4(x, fh, -p, e);
+  fma4(x, fl, e, e);
+  const T s = h + p;
+  const T bb = s - h;
+  l += ((h - (s - bb)) + (p - bb)) + e;
+  h = s;
+}
+
+/// y[i] −= Σ_t x_t[i]·f_t (t = 0, 1, … in this order; x_t, f_t double-double), n entries: the
+/// updates of a column by a panel of the Cholesky factor, with eight entries of y in registers
+/// (unnormalised, sub_product_unnormalised) while the panel's columns are read, renormalised
+/// once at the end.
+inline void sub_panel(Index n, std::size_t count, const double* const* xh,
+                      const double* const* xl, const DD* f, double* __restrict yh,
+                      double* __restrict yl) {
+  if (count == 0) return;
+  Index i = 0;
+  for (; i + 8 <= n; i += 8) {
+    V4 h0{}, h1{}, l0{}, l1{}, a{}, b{}, fh{}, fl{};
+    load4(yh + i, h0);
+    load4(yh + i + 4, h1);
+    load4(yl + i, l0);
+    load4(yl + i + 4, l1);
+    for (std::size_t t = 0; t < count; ++t) {
+      splat4(f[t].hi, fh);
+      splat4(f[t].lo, fl);
+      load4(xh[t] + i, a);
+      load4(xl[t] + i, b);
+      sub_product_unnormalised(h0, l0, a, b, fh, fl);
+      load4(xh[t] + i + 4, a);
+      load4(xl[t] + i + 4, b);
+      sub_product_unnormalised(h1, l1, a, b, fh, fl);
+    }
+    normalise4(h0, l0);
+    normalise4(h1, l1);
+    store4(yh + i, h0);
+    store4(yh + i + 4, h1);
+    store4(yl + i, l0);
+    store4(yl + i + 4, l1);
+  }
+  for (; i < n; ++i) {
+    double h = yh[i], l = yl[i];
+    for (std::size_t t = 0; t < count; ++t) {
+      sub_product_unnormalised(h, l, xh[t][i], xl[t][i], f[t].hi, f[t].lo);
+    }
+    const DD r = two_sum(h, l);
     yh[i] = r.hi;
     yl[i] = r.lo;
   }
 }
 
-/// y[i] −= Σ_t x_t[i]·f_t (t = 0, 1, … in this order; x_t, f_t double-double), n entries: the
-/// updates of a column by a panel of the Cholesky factor, with y in registers while the panel's
-/// columns are read (the same operations as that many sub_scaled(), a fraction of the stores).
-inline void sub_panel(Index n, std::size_t count, const double* const* xh,
-                      const double* const* xl, const DD* f, double* __restrict yh,
-                      double* __restrict yl) {
-  constexpr Index kWidth = 8;
+/// y[i] += Σ_t x_t[i]·f_t (t in order; x_t double, f_t double-double), n entries, y starting
+/// normalised: the columns of P = L[:, K] U, the same way as sub_panel.
+inline void add_panel(Index n, std::size_t count, const double* const* x, const DD* f,
+                      double* __restrict yh, double* __restrict yl) {
+  if (count == 0) return;
   Index i = 0;
-  for (; i + kWidth <= n; i += kWidth) {
-    double h[kWidth], l[kWidth];
-    for (Index w = 0; w < kWidth; ++w) {
-      h[w] = yh[i + w];
-      l[w] = yl[i + w];
-    }
+  for (; i + 8 <= n; i += 8) {
+    V4 h0{}, h1{}, l0{}, l1{}, a{}, fh{}, fl{};
+    load4(yh + i, h0);
+    load4(yh + i + 4, h1);
+    load4(yl + i, l0);
+    load4(yl + i + 4, l1);
     for (std::size_t t = 0; t < count; ++t) {
-      const double* __restrict ph = xh[t] + i;
-      const double* __restrict pl = xl[t] + i;
-      const DD ft = f[t];
-      for (Index w = 0; w < kWidth; ++w) {
-        const DD r = DD(h[w], l[w]) - DD(ph[w], pl[w]) * ft;
-        h[w] = r.hi;
-        l[w] = r.lo;
-      }
+      splat4(f[t].hi, fh);
+      splat4(f[t].lo, fl);
+      load4(x[t] + i, a);
+      add_product_unnormalised(h0, l0, a, fh, fl);
+      load4(x[t] + i + 4, a);
+      add_product_unnormalised(h1, l1, a, fh, fl);
     }
-    for (Index w = 0; w < kWidth; ++w) {
-      yh[i + w] = h[w];
-      yl[i + w] = l[w];
-    }
+    normalise4(h0, l0);
+    normalise4(h1, l1);
+    store4(yh + i, h0);
+    store4(yh + i + 4, h1);
+    store4(yl + i, l0);
+    store4(yl + i + 4, l1);
   }
   for (; i < n; ++i) {
-    DD y(yh[i], yl[i]);
-    for (std::size_t t = 0; t < count; ++t) y = y - DD(xh[t][i], xl[t][i]) * f[t];
-    yh[i] = y.hi;
-    yl[i] = y.lo;
+    double h = yh[i], l = yl[i];
+    for (std::size_t t = 0; t < count; ++t) add_product_unnormalised(h, l, x[t][i], f[t].hi, f[t].lo);
+    const DD r = two_sum(h, l);
+    yh[i] = r.hi;
+    yl[i] = r.lo;
   }
+}
+
+/// y − Σ_i x[i]·z[i] (x, z double-double, n entries), the sum in eight interleaved
+/// unnormalised accumulators (y in the first lane), combined in lane order at the end.
+inline DD sub_dot(DD y, Index n, const double* __restrict xh, const double* __restrict xl,
+                  const double* __restrict zh, const double* __restrict zl) {
+  V4 h0{y.hi, 0, 0, 0}, l0{y.lo, 0, 0, 0}, h1{}, l1{}, a{}, b{}, c{}, d{};
+  Index i = 0;
+  for (; i + 8 <= n; i += 8) {
+    load4(xh + i, a);
+    load4(xl + i, b);
+    load4(zh + i, c);
+    load4(zl + i, d);
+    sub_product_unnormalised(h0, l0, a, b, c, d);
+    load4(xh + i + 4, a);
+    load4(xl + i + 4, b);
+    load4(zh + i + 4, c);
+    load4(zl + i + 4, d);
+    sub_product_unnormalised(h1, l1, a, b, c, d);
+  }
+  double h = h0[0], l = l0[0];
+  for (; i < n; ++i) sub_product_unnormalised(h, l, xh[i], xl[i], zh[i], zl[i]);
+  DD s = two_sum(h, l);
+  for (int w = 1; w < 4; ++w) s += two_sum(h0[w], l0[w]);
+  for (int w = 0; w < 4; ++w) s += two_sum(h1[w], l1[w]);
+  return s;
+}
+
+/// y[i] −= x[i]·f for i < n (x, f double-double), y unnormalised (the forward substitution).
+inline void sub_scaled_unnormalised(Index n, const double* __restrict xh,
+                                    const double* __restrict xl, const DD& f,
+                                    double* __restrict yh, double* __restrict yl) {
+  V4 fh{}, fl{}, a{}, b{}, h{}, l{};
+  splat4(f.hi, fh);
+  splat4(f.lo, fl);
+  Index i = 0;
+  for (; i + 4 <= n; i += 4) {
+    load4(xh + i, a);
+    load4(xl + i, b);
+    load4(yh + i, h);
+    load4(yl + i, l);
+    sub_product_unnormalised(h, l, a, b, fh, fl);
+    store4(yh + i, h);
+    store4(yl + i, l);
+  }
+  for (; i < n; ++i) sub_product_unnormalised(yh[i], yl[i], xh[i], xl[i], f.hi, f.lo);
 }
 
 /// out := L S R for a symmetric block (L, R double), unsymmetrised; l·s·r for a diagonal
@@ -211,8 +350,8 @@ inline DD inner(const Part& q, const Eigen::MatrixXd& V) {
 }
 
 /// Columns per panel of the blocked Cholesky factorisation: a trailing column takes the
-/// panel's updates while it is in cache (same operations, in the same order, as column by
-/// column).
+/// panel's updates while it is in cache, accumulated unnormalised (sub_panel) and renormalised
+/// once per panel.
 constexpr std::size_t kPanel = 32;
 
 /// M_ij = <A_i, L A_j R> (lower triangle) and its Cholesky factor into (Mh, Ml).
@@ -229,6 +368,8 @@ inline bool factor_body(const Problem& prob, const std::vector<std::vector<Part>
   };
   DDMat U, P;  // U: A_j R on the rows of A_j's support, stored transposed (n × |K|)
   Eigen::MatrixXd Rt;
+  std::vector<const double*> Lcols;  // add_panel's columns of L and factors of U
+  std::vector<DD> Ufs;
   for (std::size_t k = 0; k < prob.blocks.size(); ++k) {
     const Eigen::MatrixXd& L = Lm.blocks[k];
     const Eigen::MatrixXd& R = Rm.blocks[k];
@@ -263,11 +404,19 @@ inline bool factor_body(const Problem& prob, const std::vector<std::vector<Part>
           }
         }
         P.reset(n, n);
+        Lcols.resize(K.size());
+        Ufs.resize(K.size());
         for (Index col = 0; col < n; ++col) {
+          std::size_t count = 0;  // the terms U(col, s) ≠ 0, in order
           for (Index s = 0; s < nk; ++s) {
-            const Index kk = K[static_cast<std::size_t>(s)];
-            add_scaled(n, U.get(col, s), &L(0, kk), &P.hi[P.at(0, col)], &P.lo[P.at(0, col)]);
+            const DD u = U.get(col, s);
+            if (u == 0) continue;
+            Ufs[count] = u;
+            Lcols[count] = &L(0, K[static_cast<std::size_t>(s)]);
+            ++count;
           }
+          add_panel(n, count, Lcols.data(), Ufs.data(), &P.hi[P.at(0, col)],
+                    &P.lo[P.at(0, col)]);
         }
       }
       std::size_t pi = pj;
@@ -283,20 +432,31 @@ inline bool factor_body(const Problem& prob, const std::vector<std::vector<Part>
       }
     }
   }
-  // Cholesky factor, lower triangle in place: right-looking, by panels of columns.
+  // Cholesky factor, lower triangle in place, by panels of columns: within a panel each
+  // column first takes the updates of the panel's columns before it (left-looking), then is
+  // scaled; then every trailing column takes the whole panel's updates (right-looking).
+  // Every entry receives its updates in column order either way.
   auto get = [&](std::size_t i, std::size_t j) { return DD(Mh[i + j * m], Ml[i + j * m]); };
-  auto update = [&](std::size_t c, std::size_t j) {  // column c (rows ≥ c) −= col j · M_cj
-    const DD f = get(c, j);
-    if (f == 0) return;
-    sub_scaled(static_cast<Index>(m - c), &Mh[c + j * m], &Ml[c + j * m], f, &Mh[c + c * m],
-               &Ml[c + c * m]);
-  };
   const double* xh[kPanel];
   const double* xl[kPanel];
   DD fs[kPanel];
+  // The columns j ∈ [j0, j1) of the current panel with M_cj ≠ 0 into xh, xl, fs (rows ≥ c).
+  auto gather = [&](std::size_t c, std::size_t j0, std::size_t j1) {
+    std::size_t count = 0;
+    for (std::size_t j = j0; j < j1; ++j) {
+      const DD f = get(c, j);
+      if (f == 0) continue;
+      xh[count] = &Mh[c + j * m];
+      xl[count] = &Ml[c + j * m];
+      fs[count++] = f;
+    }
+    return count;
+  };
   for (std::size_t j0 = 0; j0 < m; j0 += kPanel) {
     const std::size_t j1 = std::min(m, j0 + kPanel);
     for (std::size_t j = j0; j < j1; ++j) {
+      const std::size_t count = gather(j, j0, j);
+      sub_panel(static_cast<Index>(m - j), count, xh, xl, fs, &Mh[j + j * m], &Ml[j + j * m]);
       DD d = get(j, j);
       if (!(d > 0)) return false;
       d = sqrt(d);
@@ -307,17 +467,9 @@ inline bool factor_body(const Problem& prob, const std::vector<std::vector<Part>
         Mh[i + j * m] = v.hi;
         Ml[i + j * m] = v.lo;
       }
-      for (std::size_t c = j + 1; c < j1; ++c) update(c, j);
     }
     for (std::size_t c = j1; c < m; ++c) {  // the panel's updates of column c (rows ≥ c)
-      std::size_t count = 0;
-      for (std::size_t j = j0; j < j1; ++j) {
-        const DD f = get(c, j);
-        if (f == 0) continue;
-        xh[count] = &Mh[c + j * m];
-        xl[count] = &Ml[c + j * m];
-        fs[count++] = f;
-      }
+      const std::size_t count = gather(c, j0, j1);
       sub_panel(static_cast<Index>(m - c), count, xh, xl, fs, &Mh[c + c * m], &Ml[c + c * m]);
     }
   }
@@ -356,21 +508,21 @@ inline void solve_body(const Problem& prob, const std::vector<std::vector<Part>>
     }
   }
   // Forward substitution by columns (each entry takes its updates in the order of a row-wise
-  // substitution), then backward by rows.
+  // substitution, unnormalised until it is divided by its pivot), then backward by columns of
+  // the factor (the rows of its transpose: sub_dot over contiguous entries).
   for (std::size_t k = 0; k < m; ++k) {
-    const DD v = DD(yh[k], yl[k]) / DD(Ch[k + k * m], Cl[k + k * m]);
+    const DD v = two_sum(yh[k], yl[k]) / DD(Ch[k + k * m], Cl[k + k * m]);
     yh[k] = v.hi;
     yl[k] = v.lo;
     if (k + 1 < m) {
-      sub_scaled(static_cast<Index>(m - k - 1), &Ch[k + 1 + k * m], &Cl[k + 1 + k * m], v,
-                 &yh[k + 1], &yl[k + 1]);
+      sub_scaled_unnormalised(static_cast<Index>(m - k - 1), &Ch[k + 1 + k * m],
+                              &Cl[k + 1 + k * m], v, &yh[k + 1], &yl[k + 1]);
     }
   }
   for (std::size_t i = m; i-- > 0;) {
-    DD s(yh[i], yl[i]);
-    for (std::size_t k = i + 1; k < m; ++k) {
-      s -= DD(Ch[k + i * m], Cl[k + i * m]) * DD(yh[k], yl[k]);
-    }
+    const auto rest = static_cast<Index>(m - i - 1);
+    const DD s = sub_dot(DD(yh[i], yl[i]), rest, &Ch[i + 1 + i * m], &Cl[i + 1 + i * m],
+                         &yh[i + 1], &yl[i + 1]);
     const DD v = s / DD(Ch[i + i * m], Cl[i + i * m]);
     yh[i] = v.hi;
     yl[i] = v.lo;
