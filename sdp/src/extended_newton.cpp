@@ -44,26 +44,6 @@ struct DDMat {
   void add(Index i, Index j, const DD& v) { set(i, j, get(i, j) + v); }
 };
 
-/// y[i] += u·x[i] (u double-double, x double), n entries.
-inline void add_scaled(Index n, const DD& u, const double* __restrict x, double* __restrict yh,
-                       double* __restrict yl) {
-  for (Index i = 0; i < n; ++i) {
-    const DD r = DD(yh[i], yl[i]) + u * x[i];
-    yh[i] = r.hi;
-    yl[i] = r.lo;
-  }
-}
-
-/// y[i] += x[i]·d (x double-double, d double), n entries.
-inline void add_scaled(Index n, const double* __restrict xh, const double* __restrict xl,
-                       double d, double* __restrict yh, double* __restrict yl) {
-  for (Index i = 0; i < n; ++i) {
-    const DD r = DD(yh[i], yl[i]) + DD(xh[i], xl[i]) * d;
-    yh[i] = r.hi;
-    yl[i] = r.lo;
-  }
-}
-
 /// y[i] += a·x[i] exactly rounded to double-double (a, x double), n entries.
 inline void add_exact_products(Index n, double a, const double* __restrict x,
                                double* __restrict yh, double* __restrict yl) {
@@ -88,6 +68,10 @@ inline void sub_product_unnormalised(T& h, T& l, const T& xh, const T& xl, const
 /// (h, l) += x·f for a double x (f double-double), the same way.
 template <class T>
 inline void add_product_unnormalised(T& h, T& l, const T& x, const T& fh, const T& fl);
+
+/// (h, l) += x·f for a double-double x and a double f, the same way.
+template <class T>
+inline void add_dd_product_unnormalised(T& h, T& l, const T& xh, const T& xl, const T& f);
 
 /// Four doubles as one value of GCC's/Clang's vector extension: +, −, × element-wise (one
 /// AVX instruction in the AVX2+FMA build, two SSE2 ones in the baseline build); the FMA
@@ -128,6 +112,18 @@ inline void add_product_unnormalised(T& h, T& l, const T& x, const T& fh, const 
   T e{};
   fma4(x, fh, -p, e);
   fma4(x, fl, e, e);
+  const T s = h + p;
+  const T bb = s - h;
+  l += ((h - (s - bb)) + (p - bb)) + e;
+  h = s;
+}
+
+template <class T>
+inline void add_dd_product_unnormalised(T& h, T& l, const T& xh, const T& xl, const T& f) {
+  const T p = xh * f;
+  T e{};
+  fma4(xh, f, -p, e);
+  fma4(xl, f, e, e);
   const T s = h + p;
   const T bb = s - h;
   l += ((h - (s - bb)) + (p - bb)) + e;
@@ -213,6 +209,44 @@ inline void add_panel(Index n, std::size_t count, const double* const* x, const 
   }
 }
 
+/// y[i] += Σ_t x_t[i]·f_t (t in order; x_t double-double, f_t double), n entries, y starting
+/// normalised: the columns of S R in lsr(), the same way as sub_panel.
+inline void add_panel(Index n, std::size_t count, const double* const* xh,
+                      const double* const* xl, const double* f, double* __restrict yh,
+                      double* __restrict yl) {
+  if (count == 0) return;
+  Index i = 0;
+  for (; i + 8 <= n; i += 8) {
+    V4 h0{}, h1{}, l0{}, l1{}, a{}, b{}, ft{};
+    load4(yh + i, h0);
+    load4(yh + i + 4, h1);
+    load4(yl + i, l0);
+    load4(yl + i + 4, l1);
+    for (std::size_t t = 0; t < count; ++t) {
+      splat4(f[t], ft);
+      load4(xh[t] + i, a);
+      load4(xl[t] + i, b);
+      add_dd_product_unnormalised(h0, l0, a, b, ft);
+      load4(xh[t] + i + 4, a);
+      load4(xl[t] + i + 4, b);
+      add_dd_product_unnormalised(h1, l1, a, b, ft);
+    }
+    normalise4(h0, l0);
+    normalise4(h1, l1);
+    store4(yh + i, h0);
+    store4(yh + i + 4, h1);
+    store4(yl + i, l0);
+    store4(yl + i + 4, l1);
+  }
+  for (; i < n; ++i) {
+    double h = yh[i], l = yl[i];
+    for (std::size_t t = 0; t < count; ++t) add_dd_product_unnormalised(h, l, xh[t][i], xl[t][i], f[t]);
+    const DD r = two_sum(h, l);
+    yh[i] = r.hi;
+    yl[i] = r.lo;
+  }
+}
+
 /// y − Σ_i x[i]·z[i] (x, z double-double, n entries), the sum in eight interleaved
 /// unnormalised accumulators (y in the first lane), combined in lane order at the end.
 inline DD sub_dot(DD y, Index n, const double* __restrict xh, const double* __restrict xl,
@@ -269,21 +303,46 @@ inline void lsr(const Eigen::MatrixXd& L, const DDMat& S, const Eigen::MatrixXd&
     for (Index i = 0; i < n; ++i) out.set(i, 0, S.get(i, 0) * L(i, 0) * R(i, 0));
     return;
   }
+  // Columns of S R and of L (S R) as sums of columns, by add_panel in chunks of kTerms
+  // nonzero terms (each chunk renormalised at its end).
+  constexpr std::size_t kTerms = 32;
+  const double* xh[kTerms];
+  const double* xl[kTerms];
+  double fd[kTerms];
+  DD fdd[kTerms];
   tmp.reset(n, n);  // S R
   for (Index j = 0; j < n; ++j) {
+    double* yh = &tmp.hi[tmp.at(0, j)];
+    double* yl = &tmp.lo[tmp.at(0, j)];
+    std::size_t count = 0;
     for (Index k = 0; k < n; ++k) {
       const double r = R(k, j);
       if (r == 0) continue;
-      add_scaled(n, &S.hi[S.at(0, k)], &S.lo[S.at(0, k)], r, &tmp.hi[tmp.at(0, j)],
-                 &tmp.lo[tmp.at(0, j)]);
+      xh[count] = &S.hi[S.at(0, k)];
+      xl[count] = &S.lo[S.at(0, k)];
+      fd[count] = r;
+      if (++count == kTerms) {
+        add_panel(n, count, xh, xl, fd, yh, yl);
+        count = 0;
+      }
     }
+    add_panel(n, count, xh, xl, fd, yh, yl);
   }
   for (Index j = 0; j < n; ++j) {  // L (S R)
+    double* yh = &out.hi[out.at(0, j)];
+    double* yl = &out.lo[out.at(0, j)];
+    std::size_t count = 0;
     for (Index k = 0; k < n; ++k) {
       const DD t = tmp.get(k, j);
       if (t == 0) continue;
-      add_scaled(n, t, &L(0, k), &out.hi[out.at(0, j)], &out.lo[out.at(0, j)]);
+      xh[count] = &L(0, k);
+      fdd[count] = t;
+      if (++count == kTerms) {
+        add_panel(n, count, xh, fdd, yh, yl);
+        count = 0;
+      }
     }
+    add_panel(n, count, xh, fdd, yh, yl);
   }
 }
 
