@@ -319,6 +319,33 @@ TEST(ExtendedNewton, LargerSystemMatchesTheDoubleOne) {
   }
 }
 
+// The same on the larger blocks and m = 100: the kernels' four-lane paths (blocks of order
+// ≥ 8) and several panels of the factor, whose updates are accumulated unnormalised
+// (sub_panel, add_panel), keep the defect at the rounding of dX to double.
+TEST(ExtendedNewton, LargerSystemLeavesNoPrimalResidualWhenIllConditioned) {
+  int double_worse = 0;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    SCOPED_TRACE(seed);
+    const sdp::Problem p = random_problem(100, seed, -1, kLargerBlocks);
+    std::mt19937_64 rng(seed + 400);
+    const auto [X, Z, Rd, second] = ill_conditioned(p, rng);
+    sdp::detail::ExtendedNewton ext(p);
+    ASSERT_TRUE(ext.factor(X.V, Z.Vinv));
+    VectorXd dy;
+    BlockMatrix dX, dZ;
+    ext.solve(X.V, Z.Vinv, Z.Vinv, X.V, Rd, &second, 1e-10, dy, dX, dZ);
+    double scale = 0;
+    for (const auto& B : dX.blocks) scale = std::max(scale, B.cwiseAbs().maxCoeff());
+    for (const auto& B : X.V.blocks) scale = std::max(scale, B.cwiseAbs().maxCoeff());
+    const double dd = defect(p, X.V, dX);
+    EXPECT_LE(dd, 1e-13 * (1 + scale));
+    const DoubleDirection d =
+        double_direction(p, X.V, Z.Vinv, Z.Vinv, X.V, Rd, second, 1e-10);
+    if (defect(p, X.V, d.dX) > 100 * dd) ++double_worse;
+  }
+  EXPECT_GE(double_worse, 2);
+}
+
 // The run-time check of the AVX2+FMA kernels (its own CPUID/XGETBV test, so that the program
 // does not link libgcc's start-up CPU-model constructor) agrees with the compiler's builtin.
 TEST(ExtendedNewton, FmaDetectionAgreesWithTheCompilersBuiltin) {
