@@ -59,12 +59,6 @@ constexpr int kStuckIterations = 4;
 // which the Newton system is solved in double-double (Settings::extended_max_work).
 constexpr int kExtendedAfter = 3;
 constexpr double kExtendedMeasure = 1e3;
-// The end game starts from the best iterate of the path with a measure below this, not from
-// the best point seen: that is often an affine-scaling trial point (the predictor's step to
-// 0.95 of the boundary, kept by consider_best because its residuals are smaller), close to
-// the boundary of the cone and far from the central path — from there the steps stay at
-// 0.3–0.5 for 20 iterations (qap8, hinf1: SDP_RESULTS.md, session 18).
-constexpr double kRestartMeasure = 1e5;
 constexpr double kShortStep = 0.1;
 // A candidate Farkas ray X/(−<C,X>) is projected onto A(X) = 0 when its violation is within
 // this factor of tol_infeas (dual_infeasibility_certificate).
@@ -342,11 +336,6 @@ class Ipm {
   void consider_best(const BlockMatrix& X, const Eigen::VectorXd& y, const BlockMatrix& Z,
                      const Residuals& r);
   void restore_best();
-  /// Keeps (X, y, Z) as the end game's starting point if it is the best iterate so far.
-  void consider_restart(const BlockMatrix& X, const Eigen::VectorXd& y, const BlockMatrix& Z,
-                        const Residuals& r);
-  /// The best iterate of the path (consider_restart), or the best point if there is none.
-  void restore_restart_point();
   /// Tries the polished point (exact primal and dual feasibility restored); true if optimal.
   bool polish();
   bool factor_cones();  // Cholesky of X and Z, W = Z⁻¹; false if an iterate left the cone
@@ -429,16 +418,6 @@ class Ipm {
   BlockMatrix best_X_, best_Z_;
   Eigen::VectorXd best_y_;
   Residuals best_r_;
-  // The best iterate of the path itself (not an affine-scaling trial point or a polished
-  // point, which consider_best also sees), kept once its measure is below kRestartMeasure:
-  // where the end game starts (restore_restart_point). Not kept when the end game cannot run
-  // (turned off, or its Cholesky factor alone — m³/3 of the operations
-  // ExtendedNewton::estimated_work counts — over the budget): restart_possible_ false.
-  bool restart_possible_ = false;
-  double restart_measure_ = kInf;
-  BlockMatrix restart_X_, restart_Z_;
-  Eigen::VectorXd restart_y_;
-  Residuals restart_r_;
   // Per-block workspaces of max_step (allocated once, in run()).
   mutable std::vector<Eigen::MatrixXd> step_work_, step_sym_;
   mutable std::vector<Eigen::LLT<Eigen::MatrixXd>> step_llt_;
@@ -615,31 +594,6 @@ bool Ipm::polish() {
   r_ = rc;
   cones_factored_ = false;
   return true;
-}
-
-void Ipm::consider_restart(const BlockMatrix& X, const Eigen::VectorXd& y, const BlockMatrix& Z,
-                           const Residuals& r) {
-  if (!restart_possible_) return;
-  const double m = measure(r);
-  if (m < restart_measure_ && m < kRestartMeasure) {
-    restart_measure_ = m;
-    restart_X_ = X;
-    restart_y_ = y;
-    restart_Z_ = Z;
-    restart_r_ = r;
-  }
-}
-
-void Ipm::restore_restart_point() {
-  if (!std::isfinite(restart_measure_)) {
-    restore_best();
-    return;
-  }
-  X_ = restart_X_;
-  y_ = restart_y_;
-  Z_ = restart_Z_;
-  r_ = restart_r_;
-  cones_factored_ = false;
 }
 
 void Ipm::restore_best() {
@@ -1200,10 +1154,6 @@ Result Ipm::run(Clock::time_point t0) {
   norm_C_ = frobenius_norm(p_.C);
   n_total_ = static_cast<double>(p_.total_dimension());
   const Index m = p_.num_constraints();
-  {
-    const auto md = static_cast<double>(m);
-    restart_possible_ = s_.extended_max_work > 0 && md * md * md / 3 <= s_.extended_max_work;
-  }
   // Backend choice: CHOLMOD when M is structurally sparse.
   SchurSolverKind kind = s_.schur_solver;
   if (kind == SchurSolverKind::kAuto) {
@@ -1265,7 +1215,6 @@ Result Ipm::run(Clock::time_point t0) {
     iterations_ = k;
     residuals(X_, y_, Z_, r_);
     consider_best(X_, y_, Z_, r_);
-    if (!extended_tried) consider_restart(X_, y_, Z_, r_);
     if (best_measure_ < 1e3 && !(measure(r_) <= 1.0) && polish()) {
       iterations_ = k;
       record(k, 0, 0, 0);
@@ -1307,7 +1256,7 @@ Result Ipm::run(Clock::time_point t0) {
         // session 12).
         enable_nt();
         record(k, 0, 0, 0);
-        restore_restart_point();
+        restore_best();
         since_best = 0;
         progress_mu = kInf;
         short_steps = 0;
