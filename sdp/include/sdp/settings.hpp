@@ -38,9 +38,9 @@ struct Settings {
   /// optimum (the best iterate within 1000× the tolerances), the Newton system is assembled,
   /// factored and solved in double-double (≈ 106 bits; sdp/src/extended_newton.hpp) from the
   /// best iterate on, with the NT direction — if its estimated operation count per iteration
-  /// is at most this. 0 disables it. One unit is one double-double operation: ≈ 1.5–4 ns with
-  /// the AVX2+FMA kernels (qap10, 4.1e8: 0.6 s per iteration; control7, 3.8e8: 1.5 s),
-  /// 2–4× that on a CPU without FMA.
+  /// is at most this. 0 disables it. One unit is one double-double operation: ≈ 0.35–1.1 ns
+  /// with the AVX2+FMA kernels (qap10, 4.1e8: 0.15 s per iteration; control7, 3.8e8: 0.4 s;
+  /// session 18), several times that on a CPU without FMA (each FMA a call into libm).
   double extended_max_work = 1e9;
   /// Called once per iteration with the iteration log line (the library never prints).
   std::function<void(const IterationRecord&)> on_iteration;
