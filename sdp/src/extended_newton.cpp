@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstring>
+#include <type_traits>
 
 // The kernels below (the bodies of factor() and solve()) are compiled twice on x86-64 with GCC
 // or Clang: for baseline x86-64, and — chosen at run time when the CPU has them — with AVX2
@@ -65,26 +66,26 @@ inline void add_exact_products(Index n, double a, const double* __restrict x,
 template <class T>
 inline void sub_product_unnormalised(T& h, T& l, const T& xh, const T& xl, const T& fh,
                                      const T& fl);
-/// (h, l) += x·f for a double x (f double-double), the same way.
+/// (h, l) += x·f for a double-double x and a double f, the same way (also the product of a
+/// double and a double-double: the two factors' roles are symmetric).
 template <class T>
-inline void add_product_unnormalised(T& h, T& l, const T& x, const T& fh, const T& fl);
-
-/// (h, l) += x·f for a double-double x and a double f, the same way.
-template <class T>
-inline void add_dd_product_unnormalised(T& h, T& l, const T& xh, const T& xl, const T& f);
+inline void add_product_unnormalised(T& h, T& l, const T& xh, const T& xl, const T& f);
 
 /// Four doubles as one value of GCC's/Clang's vector extension: +, −, × element-wise (one
 /// AVX instruction in the AVX2+FMA build, two SSE2 ones in the baseline build); the FMA
 /// element by element with std::fma (one vfmadd instruction in the AVX2+FMA build). Passed by
-/// reference only (no 32-byte vector in any call's ABI).
+/// reference only (no 32-byte vector in any call's ABI). load/splat also for T = double, so
+/// that a kernel's term is written once for both.
 using V4 = double __attribute__((vector_size(32)));
 inline void fma4(const V4& a, const V4& b, const V4& c, V4& out) {
   for (int k = 0; k < 4; ++k) out[k] = std::fma(a[k], b[k], c[k]);
 }
 inline void fma4(double a, double b, double c, double& out) { out = std::fma(a, b, c); }
-inline void load4(const double* p, V4& v) { std::memcpy(&v, p, sizeof v); }
+inline void load(const double* p, V4& v) { std::memcpy(&v, p, sizeof v); }
+inline void load(const double* p, double& v) { v = *p; }
 inline void store4(double* p, const V4& v) { std::memcpy(p, &v, sizeof v); }
-inline void splat4(double d, V4& v) { v = V4{d, d, d, d}; }
+inline void splat(double d, V4& v) { v = V4{d, d, d, d}; }
+inline void splat(double d, double& v) { v = d; }
 /// (h, l) := two_sum(h, l), lane by lane.
 inline void normalise4(V4& h, V4& l) {
   const V4 s = h + l;
@@ -107,19 +108,7 @@ inline void sub_product_unnormalised(T& h, T& l, const T& xh, const T& xl, const
   h = s;
 }
 template <class T>
-inline void add_product_unnormalised(T& h, T& l, const T& x, const T& fh, const T& fl) {
-  const T p = x * fh;
-  T e{};
-  fma4(x, fh, -p, e);
-  fma4(x, fl, e, e);
-  const T s = h + p;
-  const T bb = s - h;
-  l += ((h - (s - bb)) + (p - bb)) + e;
-  h = s;
-}
-
-template <class T>
-inline void add_dd_product_unnormalised(T& h, T& l, const T& xh, const T& xl, const T& f) {
+inline void add_product_unnormalised(T& h, T& l, const T& xh, const T& xl, const T& f) {
   const T p = xh * f;
   T e{};
   fma4(xh, f, -p, e);
@@ -130,121 +119,91 @@ inline void add_dd_product_unnormalised(T& h, T& l, const T& xh, const T& xl, co
   h = s;
 }
 
-/// y[i] −= Σ_t x_t[i]·f_t (t = 0, 1, … in this order; x_t, f_t double-double), n entries: the
-/// updates of a column by a panel of the Cholesky factor, with eight entries of y in registers
-/// (unnormalised, sub_product_unnormalised) while the panel's columns are read, renormalised
-/// once at the end.
+/// y[i] := y[i] + Σ_t term_t[i] for i < n (t = 0 … count − 1 in this order), y normalised on
+/// entry and on exit: eight entries at a time in registers (two V4 accumulators, unnormalised)
+/// while the terms are read, then the rest one by one. term(t, i, h, l) adds term t at entry
+/// i (and the next three for T = V4) into (h, l) by sub_/add_product_unnormalised — the
+/// kernels below differ only in it.
+template <class Term>
+inline void accumulate_columns(Index n, std::size_t count, const Term& term,
+                               double* __restrict yh, double* __restrict yl) {
+  if (count == 0) return;
+  Index i = 0;
+  for (; i + 8 <= n; i += 8) {
+    V4 h0{}, h1{}, l0{}, l1{};
+    load(yh + i, h0);
+    load(yh + i + 4, h1);
+    load(yl + i, l0);
+    load(yl + i + 4, l1);
+    for (std::size_t t = 0; t < count; ++t) {
+      term(t, i, h0, l0);
+      term(t, i + 4, h1, l1);
+    }
+    normalise4(h0, l0);
+    normalise4(h1, l1);
+    store4(yh + i, h0);
+    store4(yh + i + 4, h1);
+    store4(yl + i, l0);
+    store4(yl + i + 4, l1);
+  }
+  for (; i < n; ++i) {
+    double h = yh[i], l = yl[i];
+    for (std::size_t t = 0; t < count; ++t) term(t, i, h, l);
+    const DD r = two_sum(h, l);
+    yh[i] = r.hi;
+    yl[i] = r.lo;
+  }
+}
+
+/// y[i] −= Σ_t x_t[i]·f_t (x_t, f_t double-double), n entries: the updates of a column by a
+/// panel of the Cholesky factor, renormalised once at the end.
 inline void sub_panel(Index n, std::size_t count, const double* const* xh,
                       const double* const* xl, const DD* f, double* __restrict yh,
                       double* __restrict yl) {
-  if (count == 0) return;
-  Index i = 0;
-  for (; i + 8 <= n; i += 8) {
-    V4 h0{}, h1{}, l0{}, l1{}, a{}, b{}, fh{}, fl{};
-    load4(yh + i, h0);
-    load4(yh + i + 4, h1);
-    load4(yl + i, l0);
-    load4(yl + i + 4, l1);
-    for (std::size_t t = 0; t < count; ++t) {
-      splat4(f[t].hi, fh);
-      splat4(f[t].lo, fl);
-      load4(xh[t] + i, a);
-      load4(xl[t] + i, b);
-      sub_product_unnormalised(h0, l0, a, b, fh, fl);
-      load4(xh[t] + i + 4, a);
-      load4(xl[t] + i + 4, b);
-      sub_product_unnormalised(h1, l1, a, b, fh, fl);
-    }
-    normalise4(h0, l0);
-    normalise4(h1, l1);
-    store4(yh + i, h0);
-    store4(yh + i + 4, h1);
-    store4(yl + i, l0);
-    store4(yl + i + 4, l1);
-  }
-  for (; i < n; ++i) {
-    double h = yh[i], l = yl[i];
-    for (std::size_t t = 0; t < count; ++t) {
-      sub_product_unnormalised(h, l, xh[t][i], xl[t][i], f[t].hi, f[t].lo);
-    }
-    const DD r = two_sum(h, l);
-    yh[i] = r.hi;
-    yl[i] = r.lo;
-  }
+  accumulate_columns(
+      n, count,
+      [&](std::size_t t, Index i, auto& h, auto& l) {
+        std::remove_reference_t<decltype(h)> a{}, b{}, fh{}, fl{};
+        splat(f[t].hi, fh);
+        splat(f[t].lo, fl);
+        load(xh[t] + i, a);
+        load(xl[t] + i, b);
+        sub_product_unnormalised(h, l, a, b, fh, fl);
+      },
+      yh, yl);
 }
 
-/// y[i] += Σ_t x_t[i]·f_t (t in order; x_t double, f_t double-double), n entries, y starting
-/// normalised: the columns of P = L[:, K] U, the same way as sub_panel.
+/// y[i] += Σ_t x_t[i]·f_t (x_t double, f_t double-double), n entries: the columns of
+/// P = L[:, K] U and of L (S R) in lsr().
 inline void add_panel(Index n, std::size_t count, const double* const* x, const DD* f,
                       double* __restrict yh, double* __restrict yl) {
-  if (count == 0) return;
-  Index i = 0;
-  for (; i + 8 <= n; i += 8) {
-    V4 h0{}, h1{}, l0{}, l1{}, a{}, fh{}, fl{};
-    load4(yh + i, h0);
-    load4(yh + i + 4, h1);
-    load4(yl + i, l0);
-    load4(yl + i + 4, l1);
-    for (std::size_t t = 0; t < count; ++t) {
-      splat4(f[t].hi, fh);
-      splat4(f[t].lo, fl);
-      load4(x[t] + i, a);
-      add_product_unnormalised(h0, l0, a, fh, fl);
-      load4(x[t] + i + 4, a);
-      add_product_unnormalised(h1, l1, a, fh, fl);
-    }
-    normalise4(h0, l0);
-    normalise4(h1, l1);
-    store4(yh + i, h0);
-    store4(yh + i + 4, h1);
-    store4(yl + i, l0);
-    store4(yl + i + 4, l1);
-  }
-  for (; i < n; ++i) {
-    double h = yh[i], l = yl[i];
-    for (std::size_t t = 0; t < count; ++t) add_product_unnormalised(h, l, x[t][i], f[t].hi, f[t].lo);
-    const DD r = two_sum(h, l);
-    yh[i] = r.hi;
-    yl[i] = r.lo;
-  }
+  accumulate_columns(
+      n, count,
+      [&](std::size_t t, Index i, auto& h, auto& l) {
+        std::remove_reference_t<decltype(h)> a{}, fh{}, fl{};
+        splat(f[t].hi, fh);
+        splat(f[t].lo, fl);
+        load(x[t] + i, a);
+        add_product_unnormalised(h, l, fh, fl, a);
+      },
+      yh, yl);
 }
 
-/// y[i] += Σ_t x_t[i]·f_t (t in order; x_t double-double, f_t double), n entries, y starting
-/// normalised: the columns of S R in lsr(), the same way as sub_panel.
+/// y[i] += Σ_t x_t[i]·f_t (x_t double-double, f_t double), n entries: the columns of S R in
+/// lsr().
 inline void add_panel(Index n, std::size_t count, const double* const* xh,
                       const double* const* xl, const double* f, double* __restrict yh,
                       double* __restrict yl) {
-  if (count == 0) return;
-  Index i = 0;
-  for (; i + 8 <= n; i += 8) {
-    V4 h0{}, h1{}, l0{}, l1{}, a{}, b{}, ft{};
-    load4(yh + i, h0);
-    load4(yh + i + 4, h1);
-    load4(yl + i, l0);
-    load4(yl + i + 4, l1);
-    for (std::size_t t = 0; t < count; ++t) {
-      splat4(f[t], ft);
-      load4(xh[t] + i, a);
-      load4(xl[t] + i, b);
-      add_dd_product_unnormalised(h0, l0, a, b, ft);
-      load4(xh[t] + i + 4, a);
-      load4(xl[t] + i + 4, b);
-      add_dd_product_unnormalised(h1, l1, a, b, ft);
-    }
-    normalise4(h0, l0);
-    normalise4(h1, l1);
-    store4(yh + i, h0);
-    store4(yh + i + 4, h1);
-    store4(yl + i, l0);
-    store4(yl + i + 4, l1);
-  }
-  for (; i < n; ++i) {
-    double h = yh[i], l = yl[i];
-    for (std::size_t t = 0; t < count; ++t) add_dd_product_unnormalised(h, l, xh[t][i], xl[t][i], f[t]);
-    const DD r = two_sum(h, l);
-    yh[i] = r.hi;
-    yl[i] = r.lo;
-  }
+  accumulate_columns(
+      n, count,
+      [&](std::size_t t, Index i, auto& h, auto& l) {
+        std::remove_reference_t<decltype(h)> a{}, b{}, ft{};
+        splat(f[t], ft);
+        load(xh[t] + i, a);
+        load(xl[t] + i, b);
+        add_product_unnormalised(h, l, a, b, ft);
+      },
+      yh, yl);
 }
 
 /// y − Σ_i x[i]·z[i] (x, z double-double, n entries), the sum in eight interleaved
@@ -254,15 +213,15 @@ inline DD sub_dot(DD y, Index n, const double* __restrict xh, const double* __re
   V4 h0{y.hi, 0, 0, 0}, l0{y.lo, 0, 0, 0}, h1{}, l1{}, a{}, b{}, c{}, d{};
   Index i = 0;
   for (; i + 8 <= n; i += 8) {
-    load4(xh + i, a);
-    load4(xl + i, b);
-    load4(zh + i, c);
-    load4(zl + i, d);
+    load(xh + i, a);
+    load(xl + i, b);
+    load(zh + i, c);
+    load(zl + i, d);
     sub_product_unnormalised(h0, l0, a, b, c, d);
-    load4(xh + i + 4, a);
-    load4(xl + i + 4, b);
-    load4(zh + i + 4, c);
-    load4(zl + i + 4, d);
+    load(xh + i + 4, a);
+    load(xl + i + 4, b);
+    load(zh + i + 4, c);
+    load(zl + i + 4, d);
     sub_product_unnormalised(h1, l1, a, b, c, d);
   }
   double h = h0[0], l = l0[0];
@@ -278,14 +237,14 @@ inline void sub_scaled_unnormalised(Index n, const double* __restrict xh,
                                     const double* __restrict xl, const DD& f,
                                     double* __restrict yh, double* __restrict yl) {
   V4 fh{}, fl{}, a{}, b{}, h{}, l{};
-  splat4(f.hi, fh);
-  splat4(f.lo, fl);
+  splat(f.hi, fh);
+  splat(f.lo, fl);
   Index i = 0;
   for (; i + 4 <= n; i += 4) {
-    load4(xh + i, a);
-    load4(xl + i, b);
-    load4(yh + i, h);
-    load4(yl + i, l);
+    load(xh + i, a);
+    load(xl + i, b);
+    load(yh + i, h);
+    load(yl + i, l);
     sub_product_unnormalised(h, l, a, b, fh, fl);
     store4(yh + i, h);
     store4(yl + i, l);

@@ -16,7 +16,9 @@
 // iteration, with K_j the rows of A_j's support in a block of order n: Σ_j (2·nnz_j·n +
 // |K_j|·n²) for the products L A_j R, Σ_blocks parts·nnz/2 for M's entries (read on A_i's
 // entries only), m³/3 for the Cholesky factor, 4n³ per block for the right-hand sides and dX;
-// each a double-double operation (≈ 10–20 double operations). estimated_work() returns that
+// each a double-double operation (≈ 12 double operations in the unnormalised updates of the
+// factor, the products and the triangular solves; ≈ 20 in the renormalised inner products of
+// M's entries). estimated_work() returns that
 // count, for the caller's budget. On x86-64 the kernels also exist compiled for AVX2 and FMA,
 // used when the CPU has them (same results; see extended_newton.cpp).
 

@@ -266,28 +266,34 @@ TEST(ExtendedNewton, MatchesTheDoubleSystemWhenWellConditioned) {
   }
 }
 
+// On ill-conditioned data (see ill_conditioned): the double-double direction's defect is at
+// the rounding of dX to double (each <A_i, dX> perturbed by ~ε·Σ|a|·|dX|). Returns whether
+// the double system's defect is more than 100× larger.
+bool ill_conditioned_defect_at_rounding(const sdp::Problem& p, std::mt19937_64& rng) {
+  const auto [X, Z, Rd, second] = ill_conditioned(p, rng);
+  sdp::detail::ExtendedNewton ext(p);
+  if (!ext.factor(X.V, Z.Vinv)) {
+    ADD_FAILURE() << "M not positive definite in double-double";
+    return false;
+  }
+  VectorXd dy;
+  BlockMatrix dX, dZ;
+  ext.solve(X.V, Z.Vinv, Z.Vinv, X.V, Rd, &second, 1e-10, dy, dX, dZ);
+  double scale = 0;
+  for (const auto& B : dX.blocks) scale = std::max(scale, B.cwiseAbs().maxCoeff());
+  for (const auto& B : X.V.blocks) scale = std::max(scale, B.cwiseAbs().maxCoeff());
+  const double dd = defect(p, X.V, dX);
+  EXPECT_LE(dd, 1e-13 * (1 + scale));
+  const DoubleDirection d = double_direction(p, X.V, Z.Vinv, Z.Vinv, X.V, Rd, second, 1e-10);
+  return defect(p, X.V, d.dX) > 100 * dd;
+}
+
 TEST(ExtendedNewton, FullStepLeavesNoPrimalResidualWhenIllConditioned) {
-  // Ill-conditioned data (see ill_conditioned).
   int double_worse = 0;
   for (std::uint64_t seed = 1; seed <= 10; ++seed) {
     SCOPED_TRACE(seed);
-    const sdp::Problem p = random_problem(12, seed);
     std::mt19937_64 rng(seed + 200);
-    const auto [X, Z, Rd, second] = ill_conditioned(p, rng);
-    sdp::detail::ExtendedNewton ext(p);
-    ASSERT_TRUE(ext.factor(X.V, Z.Vinv));
-    VectorXd dy;
-    BlockMatrix dX, dZ;
-    ext.solve(X.V, Z.Vinv, Z.Vinv, X.V, Rd, &second, 1e-10, dy, dX, dZ);
-    double scale = 0;
-    for (const auto& B : dX.blocks) scale = std::max(scale, B.cwiseAbs().maxCoeff());
-    for (const auto& B : X.V.blocks) scale = std::max(scale, B.cwiseAbs().maxCoeff());
-    // Rounding dX to double perturbs each <A_i, dX> by ~ε·Σ|a|·|dX|.
-    const double dd = defect(p, X.V, dX);
-    EXPECT_LE(dd, 1e-13 * (1 + scale));
-    const DoubleDirection d =
-        double_direction(p, X.V, Z.Vinv, Z.Vinv, X.V, Rd, second, 1e-10);
-    if (defect(p, X.V, d.dX) > 100 * dd) ++double_worse;
+    if (ill_conditioned_defect_at_rounding(random_problem(12, seed), rng)) ++double_worse;
   }
   // The reason for the double-double system: the double one's defect is far larger here.
   EXPECT_GE(double_worse, 8);
@@ -326,22 +332,9 @@ TEST(ExtendedNewton, LargerSystemLeavesNoPrimalResidualWhenIllConditioned) {
   int double_worse = 0;
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
     SCOPED_TRACE(seed);
-    const sdp::Problem p = random_problem(100, seed, -1, kLargerBlocks);
     std::mt19937_64 rng(seed + 400);
-    const auto [X, Z, Rd, second] = ill_conditioned(p, rng);
-    sdp::detail::ExtendedNewton ext(p);
-    ASSERT_TRUE(ext.factor(X.V, Z.Vinv));
-    VectorXd dy;
-    BlockMatrix dX, dZ;
-    ext.solve(X.V, Z.Vinv, Z.Vinv, X.V, Rd, &second, 1e-10, dy, dX, dZ);
-    double scale = 0;
-    for (const auto& B : dX.blocks) scale = std::max(scale, B.cwiseAbs().maxCoeff());
-    for (const auto& B : X.V.blocks) scale = std::max(scale, B.cwiseAbs().maxCoeff());
-    const double dd = defect(p, X.V, dX);
-    EXPECT_LE(dd, 1e-13 * (1 + scale));
-    const DoubleDirection d =
-        double_direction(p, X.V, Z.Vinv, Z.Vinv, X.V, Rd, second, 1e-10);
-    if (defect(p, X.V, d.dX) > 100 * dd) ++double_worse;
+    const sdp::Problem p = random_problem(100, seed, -1, kLargerBlocks);
+    if (ill_conditioned_defect_at_rounding(p, rng)) ++double_worse;
   }
   EXPECT_GE(double_worse, 2);
 }
