@@ -93,6 +93,22 @@ if(DELAYLMI_STATIC_DEPS)
       set(ZLIB_USE_STATIC_LIBS ON)
       set(DELAYLMI_STATIC_RUNTIME ON)
       message(STATUS "delaylmi: libstdc++, libgcc, libgomp (${gomp_static}) and zlib linked statically")
+      # The functions a small run executes placed together (cli/CMakeLists.txt): the
+      # `delaylmi` executable is linked by lld with cli/hot_functions.txt as symbol ordering
+      # file, and our code is compiled one section per function so that lld can move it
+      # function by function. Placement only: the same instructions, the same results.
+      option(DELAYLMI_HOT_TEXT "Link delaylmi with lld, small runs' functions placed together" ON)
+      if(DELAYLMI_HOT_TEXT)
+        include(CheckLinkerFlag)
+        check_linker_flag(CXX "-fuse-ld=lld" DELAYLMI_HAVE_LLD)
+        if(DELAYLMI_HAVE_LLD)
+          add_compile_options(-ffunction-sections)
+          set(DELAYLMI_HOT_TEXT_ORDERED ON)
+          message(STATUS "delaylmi: hot code ordered (lld, cli/hot_functions.txt)")
+        else()
+          message(STATUS "delaylmi: lld not found; the executable's code is not reordered")
+        endif()
+      endif()
     endif()
   else()
     message(STATUS "delaylmi: static OpenBLAS/SuiteSparse not found (${suitesparse_missing}"

@@ -1,5 +1,6 @@
 // delaylmi: command-line front end. Parses, loads, calls one library function, prints.
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <string_view>
 
@@ -26,9 +27,8 @@ constexpr Command kCommands[] = {
     {"teleop", delaylmi::cli::register_teleop},
 };
 
-}  // namespace
-
-int main(int argc, char** argv) {
+// The whole command: parse, run, the exit code.
+int run(int argc, char** argv) {
   delaylmi::cli::restore_blas_environment();
   delaylmi::cli::prefer_huge_heap_pages();
   CLI::App app{
@@ -63,4 +63,21 @@ int main(int argc, char** argv) {
     return delaylmi::cli::kExitFailure;
   }
   return 0;
+}
+
+}  // namespace
+
+// The process ends without running the static destructors and exit handlers (OpenBLAS's
+// gotoblas_quit unmapping its buffers; libgomp's, CLI11's and the iostreams' objects): once the
+// C streams are flushed (std::cout writes through them), nothing of theirs is visible outside
+// the process, and on the VMs this project runs on they took ≈ 0.1–0.25 ms of a small SDP's
+// ≈ 4–6 ms (benchmarks/SDP_RESULTS.md, session 19). Every file a command writes is closed
+// before run() returns. If flushing fails, the ordinary exit. Not under AddressSanitizer: its
+// leak check runs at exit.
+int main(int argc, char** argv) {
+  const int code = run(argc, argv);
+#if !defined(__SANITIZE_ADDRESS__)
+  if (std::fflush(nullptr) == 0) std::_Exit(code);
+#endif
+  return code;
 }
