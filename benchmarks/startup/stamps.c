@@ -1,7 +1,9 @@
 // Preloaded into the measured process by phases.c: CLOCK_MONOTONIC at this library's
 // constructor (after the dynamic loader, before the program's own static initialisation),
 // at main() and at exit(), written as one line to the file descriptor named by
-// STARTUP_STAMPS_FD. main() is reached by interposing __libc_start_main (glibc).
+// STARTUP_STAMPS_FD. main() is reached by interposing __libc_start_main (glibc); a program
+// that ends by _exit() or _Exit() without exit() (delaylmi's release build, cli/main.cpp) by
+// interposing those two.
 #define _GNU_SOURCE
 #include <dlfcn.h>
 #include <stdio.h>
@@ -20,7 +22,11 @@ static int (*real_main)(int, char**, char**);
 
 __attribute__((constructor(101))) static void stamp_ctor(void) { t_ctor = now_ms(); }
 
+static int stamped;  // written once, by whichever way out comes first
+
 static void stamp_exit(void) {
+  if (stamped) return;
+  stamped = 1;
   const double t_exit = now_ms();
   const char* fd_text = getenv("STARTUP_STAMPS_FD");
   if (fd_text == NULL) return;
@@ -44,4 +50,18 @@ int __libc_start_main(int (*main)(int, char**, char**), int argc, char** argv,
   start_main_fn real = (start_main_fn)dlsym(RTLD_NEXT, "__libc_start_main");
   real_main = main;
   return real(stamped_main, argc, argv, init, fini, rtld_fini, stack_end);
+}
+
+typedef void (*exit_fn)(int);
+
+void _exit(int status) {
+  stamp_exit();
+  ((exit_fn)dlsym(RTLD_NEXT, "_exit"))(status);
+  __builtin_unreachable();
+}
+
+void _Exit(int status) {
+  stamp_exit();
+  ((exit_fn)dlsym(RTLD_NEXT, "_Exit"))(status);
+  __builtin_unreachable();
 }
