@@ -45,14 +45,6 @@ SELECT_OB = re.compile(r"^ob=\((\d+)\)")
 SELECT_FN = re.compile(r"^fn=\((\d+)\)")
 
 
-def valgrind(tool_args, executable, argv, env, expect):
-    cmd = ["valgrind"] + tool_args + [executable] + argv
-    done = subprocess.run(cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
-                          text=True)
-    if not os.path.exists(expect):
-        sys.exit(f"hot_functions: no output from {' '.join(cmd)}:\n{done.stderr}")
-
-
 def functions_of(profile, executable):
     """Functions of `executable` that ran, in the profile's order (callgrind --demangle=no)."""
     with open(profile, encoding="utf-8", errors="replace") as f:
@@ -95,8 +87,12 @@ def main():
         for i, run in enumerate(RUNS):
             argv = [a.format(sdplib=SDPLIB, tmp=tmp) for a in run]
             profile = os.path.join(tmp, f"callgrind.{i}")
-            valgrind(["--tool=callgrind", "--demangle=no", f"--callgrind-out-file={profile}"],
-                     executable, argv, env, profile)
+            cmd = ["valgrind", "--tool=callgrind", "--demangle=no",
+                   f"--callgrind-out-file={profile}", executable] + argv
+            done = subprocess.run(cmd, env=env, stdout=subprocess.DEVNULL,
+                                  stderr=subprocess.PIPE, text=True)
+            if not os.path.exists(profile):
+                sys.exit(f"hot_functions: no profile from {' '.join(cmd)}:\n{done.stderr}")
             add(functions_of(profile, executable))
     with open(args.output, "w", encoding="utf-8") as f:
         f.write("# Symbol ordering file for lld (cli/CMakeLists.txt): the executable's functions that\n"
