@@ -1235,13 +1235,19 @@ Result Ipm::run(Clock::time_point t0) {
     const double feas = std::max(r_.pinf, r_.dinf) / s_.tol_feas_rel;
     best_feas = std::min(best_feas, feas);
     const bool gap_follows_mu = r_.gap <= 10 * std::max(r_.xz_gap, s_.tol_gap_rel);
+    // The stall of the double Newton system shows at once when the last steps were long and
+    // the residuals are within tolerance, yet the gap no longer follows μ: the switch to the
+    // double-double system need not wait kExtendedAfter iterations then (hinf1 42 → 40,
+    // hinf4 32 → 30, qap8 42 → 40, qap10 47 → 45 iterations; SDP_RESULTS.md, session 20).
+    const bool residual_stall = !gap_follows_mu && feas <= 1.0 && last_ap_ > 0.9 && last_ad_ > 0.9;
     const bool mu_progress = r_.mu < 0.5 * progress_mu &&
                              feas <= 10 * std::max(best_feas, 1.0) && gap_follows_mu;
     if (best_measure_ < 0.5 * best_merit || mu_progress) {
       best_merit = std::min(best_merit, best_measure_);
       progress_mu = std::min(progress_mu, r_.mu);
       since_best = 0;
-    } else if (++since_best >= kExtendedAfter && !extended_tried &&
+    } else if ((++since_best >= kExtendedAfter || residual_stall) &&
+               !extended_tried &&
                best_measure_ < kExtendedMeasure && s_.extended_max_work > 0) {
       // Stalled near the optimum: typically the defect of the double-precision Newton system
       // (see extended_newton.hpp). Go on from the best iterate with the system in
