@@ -477,6 +477,9 @@ def environment(args, binary: Path, solvers: list, threads_env: dict) -> dict:
     env["python"] = platform.python_version()
     env["time_limit_s"] = args.time_limit
     env["repeats"] = args.repeats
+    if args.quick_repeats > args.repeats:
+        env["quick_repeats"] = (f"{args.quick_repeats} where every solver's first run took "
+                                f"< {args.quick_seconds:g} s")
     return env
 
 
@@ -573,7 +576,9 @@ def report(env: dict, problems: list[dict], results: dict, names: list[str], pee
             else:
                 r.append("-")
         rows.append(r)
-    o.append(f"{h}Wall time (median of {env['repeats']}; FAIL = solver gave up, WRONG = wrong status or "
+    runs = f"{env['repeats']} run{'s' if env['repeats'] != 1 else ''}" + (
+        f"; of {env['quick_repeats']}" if env.get("quick_repeats") else "")
+    o.append(f"{h}Wall time (median of {runs}; FAIL = solver gave up, WRONG = wrong status or "
              f"objective, TIMEOUT = killed at the time limit; ratios only where both are right)")
     o.append("")
     o.append(table(hdr, rows, markdown))
@@ -672,6 +677,10 @@ def main() -> int:
     ap.add_argument("--subset", choices=["all", "small"], default="all",
                     help="small: m <= 200, >= 2 blocks, all blocks <= 50 (control-type)")
     ap.add_argument("--repeats", type=int, default=1, help="runs per (problem, solver); median time")
+    ap.add_argument("--quick-repeats", type=int, default=5,
+                    help="runs per (problem, solver) when every solver's first run was quick")
+    ap.add_argument("--quick-seconds", type=float, default=1.0,
+                    help="what counts as quick for --quick-repeats (wall seconds)")
     ap.add_argument("--time-limit", type=float, default=300.0, help="wall seconds per process")
     ap.add_argument("--direction", choices=["hkm", "nt"], default="hkm",
                     help="delaylmi's search direction (sdp solve --direction)")
@@ -751,7 +760,9 @@ def main() -> int:
                     shutil.copyfileobj(fi, fo)
                 file = plain
             runs: dict[str, list] = {s.name: [] for s in active}
-            for rep in range(args.repeats):
+            repeats = args.repeats
+            rep = 0
+            while rep < repeats:
                 order = active if rep % 2 == 0 else active[::-1]
                 for s in order:
                     # A fresh empty directory per run: no param.csdp / param.sdpa is picked up.
@@ -770,6 +781,12 @@ def main() -> int:
                     shutil.rmtree(work, ignore_errors=True)
                     print(f"  {p['name']:10s} {s.name:8s} rep {rep + 1}: {run['wall']:8.3f} s  "
                           f"{parsed['status']:17s} ({parsed.get('raw')})", file=sys.stderr, flush=True)
+                # A problem every solver finished within --quick-seconds is run --quick-repeats
+                # times in all: one launch of a few milliseconds is at the mercy of one page-cache
+                # or scheduler hiccup (a 2x outlier decided a ratio when repeats was 1).
+                if rep == 0 and all(r[0]["wall"] < args.quick_seconds for r in runs.values()):
+                    repeats = max(repeats, args.quick_repeats)
+                rep += 1
             for s in active:
                 rs = runs[s.name]
                 first = dict(rs[0])
