@@ -129,6 +129,14 @@ int run_solve(const SolveOptions& o) {
       fmt::print(stderr, "error: {}\n", result.info.message);
       return kExitInvalidInput;
     default:
+      // Without the summary (--quiet) the failure is still named, on stderr (stdout may be
+      // carrying --json -).
+      if (o.quiet) {
+        fmt::print(stderr,
+                   "error: {}: not solved ({}); solver (its primal = SDPA-D, its dual = "
+                   "SDPA-P): {}\n",
+                   o.file, rep.status, result.info.message);
+      }
       return kExitFailure;
   }
 }
@@ -161,7 +169,8 @@ void register_sdp(CLI::App& app) {
                     "(0: never)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  solve->add_flag("--quiet", o->quiet, "No iteration log");
+  solve->add_flag("--quiet", o->quiet,
+                  "No iteration log and no summary: nothing but errors (and --json -)");
   solve->callback([o] {
     const int code = run_solve(*o);
     if (code != 0) throw CLI::RuntimeError(code);

@@ -9,6 +9,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "support/cli.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -133,6 +135,34 @@ TEST(SdpCliTest, BadInputExitsWithTwo) {
   EXPECT_EQ(run("sdp solve " + scratch("missing.dat-s").string()), 2);
   EXPECT_EQ(run("sdp solve " + data("theta1.dat-s").string() + " --tol -1"), 2);
   EXPECT_EQ(run("sdp solve"), 2);
+}
+
+class SdpQuietCliTest : public delaylmi::test::CliTest {};
+
+// --quiet prints nothing for a solved or certified problem, and for an unsolved one only the
+// error on stderr: the status and the reason (before, the exit code 1 was all a quiet run
+// said).
+TEST_F(SdpQuietCliTest, QuietNamesOnlyAFailure) {
+  ASSERT_EQ(run("sdp solve '" + data("truss1.dat-s").string() + "' --quiet"), 0);
+  EXPECT_EQ(read(dir_ / "stdout"), "");
+  EXPECT_EQ(read(dir_ / "stderr"), "");
+  ASSERT_EQ(run("sdp solve '" + data("infp1.dat-s").string() + "' --quiet"), 0);
+  EXPECT_EQ(read(dir_ / "stdout"), "");
+  EXPECT_EQ(read(dir_ / "stderr"), "");
+  const fs::path json = dir_ / "limit.json";
+  ASSERT_EQ(run("sdp solve '" + data("theta1.dat-s").string() + "' --quiet --max-iter 2 --json '" +
+                json.string() + "'"),
+            1);
+  EXPECT_EQ(read(dir_ / "stdout"), "");
+  const std::string err = read(dir_ / "stderr");
+  EXPECT_NE(err.find("theta1.dat-s"), std::string::npos) << err;
+  EXPECT_NE(err.find("max_iterations"), std::string::npos) << err;
+  EXPECT_EQ(read_json(json)["status"], "max_iterations");
+  // With --json -, stdout holds the JSON alone.
+  ASSERT_EQ(run("sdp solve '" + data("theta1.dat-s").string() + "' --quiet --max-iter 2 --json -"),
+            1);
+  EXPECT_EQ(nlohmann::json::parse(read(dir_ / "stdout"))["status"], "max_iterations");
+  EXPECT_NE(read(dir_ / "stderr").find("max_iterations"), std::string::npos);
 }
 
 }  // namespace
