@@ -56,7 +56,8 @@ constexpr int kStallIterations = 10;  // iterations without progress (see run())
 // decide sooner.
 constexpr int kStuckIterations = 4;
 // Iterations without progress near the optimum (best measure below kExtendedMeasure) after
-// which the Newton system is solved in double-double (Settings::extended_max_work).
+// which the Newton system is solved in double-double (Settings::extended_max_work); one is
+// enough when that iteration shows the residual stall (long steps, gap not following μ: run()).
 constexpr int kExtendedAfter = 3;
 constexpr double kExtendedMeasure = 1e3;
 constexpr double kShortStep = 0.1;
