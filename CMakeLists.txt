@@ -93,6 +93,38 @@ if(DELAYLMI_STATIC_DEPS)
       set(ZLIB_USE_STATIC_LIBS ON)
       set(DELAYLMI_STATIC_RUNTIME ON)
       message(STATUS "delaylmi: libstdc++, libgcc, libgomp (${gomp_static}) and zlib linked statically")
+      # And the C library too, for the `delaylmi` executable (cli/CMakeLists.txt): a static
+      # executable has no run-time linker to start (mapping and relocating libc and libm,
+      # binding their symbols): truss1 139 → 93 page faults, the small SDPLIB subset's geomean
+      # time ratio to csdp 0.52–0.54 → 0.445–0.453 (benchmarks/SDP_RESULTS.md, session 21).
+      # A static process cannot load shared libraries (glibc's static dlopen maps a second C
+      # library, uninitialised: NLopt and Ipopt crash in it), so the commands that may open
+      # NLopt or Ipopt run in `delaylmi-nlp`, the same program linked dynamically. Needs the
+      # static C library (libc6-dev) and libgfortran.a; else `delaylmi` stays dynamic.
+      option(DELAYLMI_STATIC_EXECUTABLE "Link delaylmi fully statically (NLopt/Ipopt commands in delaylmi-nlp)" ON)
+      if(DELAYLMI_STATIC_EXECUTABLE)
+        execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libgfortran.a
+          OUTPUT_VARIABLE gfortran_static OUTPUT_STRIP_TRAILING_WHITESPACE)
+        execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libquadmath.a
+          OUTPUT_VARIABLE quadmath_static OUTPUT_STRIP_TRAILING_WHITESPACE)
+        include(CheckCXXSourceCompiles)
+        set(CMAKE_REQUIRED_LINK_OPTIONS -static)
+        check_cxx_source_compiles("#include <cmath>\n#include <cstdio>\nint main(int c, char**) { std::printf(\"%g\", std::sin(c)); }"
+          DELAYLMI_CAN_LINK_STATIC)
+        unset(CMAKE_REQUIRED_LINK_OPTIONS)
+        if(DELAYLMI_CAN_LINK_STATIC AND IS_ABSOLUTE "${gfortran_static}" AND EXISTS "${gfortran_static}")
+          set(gfortran_archives ${gfortran_static})
+          if(IS_ABSOLUTE "${quadmath_static}" AND EXISTS "${quadmath_static}")
+            list(APPEND gfortran_archives ${quadmath_static})
+          endif()
+          list(TRANSFORM BLAS_LIBRARIES REPLACE "^${GFORTRAN_LIBRARY}$" "${gfortran_archives}")
+          list(TRANSFORM CHOLMOD_STATIC_LIBRARIES REPLACE "^${GFORTRAN_LIBRARY}$" "${gfortran_archives}")
+          set(DELAYLMI_STATIC_PROGRAM ON)
+          message(STATUS "delaylmi: the executable linked fully statically; NLopt/Ipopt commands in delaylmi-nlp")
+        else()
+          message(STATUS "delaylmi: no static C library or libgfortran.a (${gfortran_static}); delaylmi links libc dynamically")
+        endif()
+      endif()
       # The functions a small run executes placed together (cli/CMakeLists.txt): the
       # `delaylmi` executable is linked by lld with cli/hot_functions.txt as symbol ordering
       # file, and our code is compiled one section per function so that lld can move it

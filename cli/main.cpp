@@ -8,6 +8,7 @@
 
 #include "blas_threads.hpp"
 #include "commands/commands.hpp"
+#include "delegate/delegate.hpp"
 #include "heap_pages.hpp"
 
 namespace {
@@ -30,6 +31,9 @@ constexpr Command kCommands[] = {
 // The whole command: parse, run, the exit code.
 int run(int argc, char** argv) {
   delaylmi::cli::restore_blas_environment();
+  // Before anything else: a command handed to the dynamically linked program (with the static
+  // `delaylmi`, cli/delegate/) starts there afresh, the environment as the user gave it.
+  if (const auto code = delaylmi::cli::run_elsewhere(argc, argv)) return *code;
   delaylmi::cli::prefer_huge_heap_pages();
   CLI::App app{
       "delaylmi: LMI/SDP stability analysis and controller design for time-delay robotic "

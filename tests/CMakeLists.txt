@@ -35,4 +35,8 @@ if(TARGET cli_tests)
   if(DELAYLMI_METIS_ON_DEMAND)
     target_compile_definitions(cli_tests PRIVATE DELAYLMI_METIS_ON_DEMAND=1)
   endif()
+  if(DELAYLMI_STATIC_PROGRAM)  # a static `delaylmi` and its dynamic twin (cli/CMakeLists.txt)
+    target_compile_definitions(cli_tests PRIVATE DELAYLMI_STATIC_PROGRAM=1
+      DELAYLMI_NLP_PROGRAM_PATH="$<TARGET_FILE:delaylmi-nlp>")
+  endif()
 endif()

@@ -1,6 +1,13 @@
 // Start-up of the `delaylmi` process: what it maps before it does any work.
+#include <elf.h>
+
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -11,15 +18,54 @@ namespace {
 
 using StartupCliTest = delaylmi::test::CliTest;
 
+#ifdef DELAYLMI_STATIC_PROGRAM
+// The program header types of an x86-64 ELF executable (PT_INTERP: it names a run-time linker;
+// PT_DYNAMIC: it has dynamic linking information); empty if `path` is not one.
+std::vector<Elf64_Word> program_header_types(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  Elf64_Ehdr header{};
+  if (!in.read(reinterpret_cast<char*>(&header), sizeof header) ||
+      std::string(reinterpret_cast<const char*>(header.e_ident), SELFMAG) != ELFMAG ||
+      header.e_ident[EI_CLASS] != ELFCLASS64 || header.e_phentsize != sizeof(Elf64_Phdr)) {
+    return {};
+  }
+  std::vector<Elf64_Word> types;
+  for (int i = 0; i < header.e_phnum; ++i) {
+    Elf64_Phdr ph{};
+    in.seekg(static_cast<std::streamoff>(header.e_phoff + i * sizeof ph));
+    if (!in.read(reinterpret_cast<char*>(&ph), sizeof ph)) return {};
+    types.push_back(ph.p_type);
+  }
+  return types;
+}
+
+bool has(const std::vector<Elf64_Word>& types, Elf64_Word type) {
+  return std::find(types.begin(), types.end(), type) != types.end();
+}
+#endif
+
 // Ipopt (with MUMPS, SCOTCH and a second BLAS) and NLopt are loaded by dlopen only when the
 // receptance optimiser asks for them (analysis/nlp/src/ipopt_solver.cpp, nlopt_on_demand.cpp),
 // and with the static CHOLMOD so is METIS, when CHOLMOD first asks for its ordering
 // (external/metis_on_demand.cpp): an SDP solve whose analysis takes AMD maps none of them. The
 // run-time linker's own trace (LD_DEBUG=libs) lists every library it looks up, dlopen included.
+// With the static `delaylmi` (cli/CMakeLists.txt), that executable has no run-time linker at
+// all (no PT_INTERP, no PT_DYNAMIC: it maps no library), and the trace is its dynamic twin's.
 TEST_F(StartupCliTest, AnSdpSolveDoesNotLoadIpoptNloptOrMetis) {
+  std::string dynamic_program = DELAYLMI_CLI_PATH;
+#ifdef DELAYLMI_STATIC_PROGRAM
+  const auto types = program_header_types(DELAYLMI_CLI_PATH);
+  ASSERT_FALSE(types.empty()) << DELAYLMI_CLI_PATH << " is not an x86-64 ELF executable";
+  EXPECT_FALSE(has(types, PT_INTERP)) << "the static delaylmi names a run-time linker";
+  EXPECT_FALSE(has(types, PT_DYNAMIC)) << "the static delaylmi has dynamic linking information";
+  dynamic_program = DELAYLMI_NLP_PROGRAM_PATH;
+  EXPECT_TRUE(has(program_header_types(dynamic_program), PT_INTERP)) << dynamic_program;
+#endif
   const std::string file = std::string(DELAYLMI_TEST_DATA_DIR) + "/sdplib/truss1.dat-s";
-  ASSERT_EQ(run("sdp solve --quiet '" + file + "'", "LD_DEBUG=libs"), 0) << read(dir_ / "stderr");
-  const std::string trace = read(dir_ / "stderr");
+  const std::string cmd = "LD_DEBUG=libs '" + dynamic_program + "' sdp solve --quiet '" + file +
+                          "' > /dev/null 2> '" + (dir_ / "trace").string() + "'";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);  // NOLINT(cert-env33-c): test harness
+  const std::string trace = read(dir_ / "trace");
   ASSERT_NE(trace.find("find library="), std::string::npos)
       << "no run-time linker trace: LD_DEBUG not honoured?\n"
       << trace;
@@ -30,6 +76,38 @@ TEST_F(StartupCliTest, AnSdpSolveDoesNotLoadIpoptNloptOrMetis) {
   EXPECT_EQ(trace.find("libmetis"), std::string::npos) << trace;
 #endif
 }
+
+#ifdef DELAYLMI_STATIC_PROGRAM
+// The static `delaylmi` hands `receptance` and `reproduce` to delaylmi-nlp beside it
+// (cli/delegate/to_nlp_program.cpp), argv[0] included: the usage line names the program the
+// user ran. Without the twin, those two commands fail with a message naming it, and every other
+// command still runs.
+TEST_F(StartupCliTest, NloptAndIpoptCommandsRunInTheDynamicTwin) {
+  ASSERT_EQ(run("receptance --help"), 0) << read(dir_ / "stderr");
+  EXPECT_NE(read(dir_ / "stdout").find(std::string("Usage: ") + DELAYLMI_CLI_PATH + " receptance"),
+            std::string::npos)
+      << read(dir_ / "stdout");
+
+  const std::filesystem::path lone = dir_ / "lone";
+  std::filesystem::create_directories(lone);
+  std::filesystem::copy_file(DELAYLMI_CLI_PATH, lone / "delaylmi");
+  std::filesystem::permissions(lone / "delaylmi", std::filesystem::perms::owner_all);
+  const auto lone_run = [&](const std::string& args) {
+    const std::string cmd = "'" + (lone / "delaylmi").string() + "' " + args + " > '" +
+                            (dir_ / "stdout").string() + "' 2> '" + (dir_ / "stderr").string() +
+                            "'";
+    const int status = std::system(cmd.c_str());  // NOLINT(cert-env33-c): test harness
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  };
+  EXPECT_EQ(lone_run("receptance --help"), 1);
+  const std::string error = read(dir_ / "stderr");
+  EXPECT_NE(error.find((lone / "delaylmi-nlp").string()), std::string::npos) << error;
+  EXPECT_NE(error.find("could not be started"), std::string::npos) << error;
+  EXPECT_EQ(lone_run("reproduce --help"), 1);
+  const std::string file = std::string(DELAYLMI_TEST_DATA_DIR) + "/sdplib/truss1.dat-s";
+  EXPECT_EQ(lone_run("sdp solve --quiet '" + file + "'"), 0) << read(dir_ / "stderr");
+}
+#endif
 
 // Only the command named by the first argument is built (cli/main.cpp); --help, --version and
 // unknown words get every command, so the top level still lists all six and rejects a typo.

@@ -2,6 +2,7 @@
 // Opening an optional library at run time (dlopen), shared by the Ipopt and NLopt adapters:
 // the library found at configure time first, then the run-time linker's search by soname.
 #include <dlfcn.h>
+#include <sys/auxv.h>
 
 #include <initializer_list>
 #include <string>
@@ -13,6 +14,14 @@ namespace delaylmi::analysis::nlp::detail {
 /// The first of `names` that opens (empty names are skipped), kept open for the life of the
 /// process; nullptr if none does, with every attempt's reason in `tried`.
 inline void* open_first(std::initializer_list<const char*> names, std::string& tried) {
+  // A statically linked process (no run-time linker: AT_BASE = 0) cannot load shared
+  // libraries: glibc's static dlopen maps a second, uninitialised C library, in which NLopt and
+  // Ipopt crash. The static `delaylmi` runs such commands in its dynamic twin (cli/delegate/);
+  // this is the clear error for any other way of getting here.
+  if (getauxval(AT_BASE) == 0) {
+    tried = "this process is linked statically and cannot load shared libraries";
+    return nullptr;
+  }
   for (const char* name : names) {
     if (name[0] == '\0') continue;
     if (void* lib = dlopen(name, RTLD_NOW | RTLD_LOCAL); lib != nullptr) return lib;
