@@ -95,8 +95,8 @@ if(DELAYLMI_STATIC_DEPS)
       message(STATUS "delaylmi: libstdc++, libgcc, libgomp (${gomp_static}) and zlib linked statically")
       # And the C library too, for the `delaylmi` executable (cli/CMakeLists.txt): a static
       # executable has no run-time linker to start (mapping and relocating libc and libm,
-      # binding their symbols): truss1 139 → 93 page faults, the small SDPLIB subset's geomean
-      # time ratio to csdp 0.52–0.54 → 0.445–0.453 (benchmarks/SDP_RESULTS.md, session 21).
+      # binding their symbols): truss1 138 → 91 page faults, the small SDPLIB subset's geomean
+      # time ratio to csdp 0.53 → 0.43–0.45 (benchmarks/SDP_RESULTS.md, session 21).
       # A static process cannot load shared libraries (glibc's static dlopen maps a second C
       # library, uninitialised: NLopt and Ipopt crash in it), so the commands that may open
       # NLopt or Ipopt run in `delaylmi-nlp`, the same program linked dynamically. Needs the

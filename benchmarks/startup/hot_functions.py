@@ -13,7 +13,9 @@ small-problem path of the solver, from a release build (linked either way):
 Needs valgrind (callgrind). The runs: --version, --help, `sdp solve` on the small
 control-type SDPLIB instances (with and without the iteration log and --json) and one
 infeasible instance. Names are the linker's (mangled), in first-seen order, only the
-executable's own (not libc's).
+executable's own — from the static release `delaylmi` (session 21) that includes glibc's
+functions, which then lie with the rest (control1 121 → 114 page faults); a dynamic build
+ignores those names.
 """
 import argparse
 import os
