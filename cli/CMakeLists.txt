@@ -39,7 +39,7 @@ function(delaylmi_program target delegate_source)
   # One translation unit for the whole program (CMake's unity build): CLI11's headers define
   # eight validator objects per translation unit, constructed before main() in each — nine
   # command files took ≈ 0.3 ms of start-up on their own (a page fault per file's code, data
-  # and heap), ≈ 5 % of a small SDP's wall time. (The delegate file includes no CLI11.)
+  # and heap), ≈ 5 % of a small SDP's wall time. The delegate file joins that unit too.
   set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
 endfunction()
 

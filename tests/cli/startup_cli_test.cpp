@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -62,10 +61,9 @@ TEST_F(StartupCliTest, AnSdpSolveDoesNotLoadIpoptNloptOrMetis) {
   EXPECT_TRUE(has(program_header_types(dynamic_program), PT_INTERP)) << dynamic_program;
 #endif
   const std::string file = std::string(DELAYLMI_TEST_DATA_DIR) + "/sdplib/truss1.dat-s";
-  const std::string cmd = "LD_DEBUG=libs '" + dynamic_program + "' sdp solve --quiet '" + file +
-                          "' > /dev/null 2> '" + (dir_ / "trace").string() + "'";
-  ASSERT_EQ(std::system(cmd.c_str()), 0);  // NOLINT(cert-env33-c): test harness
-  const std::string trace = read(dir_ / "trace");
+  ASSERT_EQ(run_program(dynamic_program, "sdp solve --quiet '" + file + "'", "LD_DEBUG=libs"), 0)
+      << read(dir_ / "stderr");
+  const std::string trace = read(dir_ / "stderr");
   ASSERT_NE(trace.find("find library="), std::string::npos)
       << "no run-time linker trace: LD_DEBUG not honoured?\n"
       << trace;
@@ -92,13 +90,8 @@ TEST_F(StartupCliTest, NloptAndIpoptCommandsRunInTheDynamicTwin) {
   std::filesystem::create_directories(lone);
   std::filesystem::copy_file(DELAYLMI_CLI_PATH, lone / "delaylmi");
   std::filesystem::permissions(lone / "delaylmi", std::filesystem::perms::owner_all);
-  const auto lone_run = [&](const std::string& args) {
-    const std::string cmd = "'" + (lone / "delaylmi").string() + "' " + args + " > '" +
-                            (dir_ / "stdout").string() + "' 2> '" + (dir_ / "stderr").string() +
-                            "'";
-    const int status = std::system(cmd.c_str());  // NOLINT(cert-env33-c): test harness
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  };
+  const std::string lone_program = (lone / "delaylmi").string();
+  const auto lone_run = [&](const std::string& args) { return run_program(lone_program, args); };
   EXPECT_EQ(lone_run("receptance --help"), 1);
   const std::string error = read(dir_ / "stderr");
   EXPECT_NE(error.find((lone / "delaylmi-nlp").string()), std::string::npos) << error;

@@ -31,7 +31,13 @@ class CliTest : public testing::Test {
   // Runs the CLI with `args`, returns its exit code; stdout and stderr go to files in dir_.
   // `env` ("NAME=value ...") is put before the command.
   [[nodiscard]] int run(const std::string& args, const std::string& env = "") const {
-    const std::string cmd = env + " '" + DELAYLMI_CLI_PATH + "' " + args + " > '" +
+    return run_program(DELAYLMI_CLI_PATH, args, env);
+  }
+
+  // The same for another executable (a copy of the CLI, its dynamically linked twin).
+  [[nodiscard]] int run_program(const std::string& program, const std::string& args,
+                                const std::string& env = "") const {
+    const std::string cmd = env + " '" + program + "' " + args + " > '" +
                             (dir_ / "stdout").string() + "' 2> '" + (dir_ / "stderr").string() +
                             "'";
     const int status = std::system(cmd.c_str());  // NOLINT(cert-env33-c): test harness
