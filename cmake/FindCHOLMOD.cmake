@@ -1,4 +1,6 @@
-# FindCHOLMOD: SuiteSparse 5.x ships no CMake config. Defines CHOLMOD::CHOLMOD.
+# FindCHOLMOD: SuiteSparse 5.x (Debian 12) ships no CMake config. Defines CHOLMOD::CHOLMOD,
+# which carries SuiteSparse's config library; CHOLMOD itself links AMD, COLAMD, CAMD, CCOLAMD
+# and, where the distribution built it so, METIS.
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse)
 find_library(CHOLMOD_LIBRARY cholmod)
 find_library(SUITESPARSE_CONFIG_LIBRARY suitesparseconfig)
@@ -10,15 +12,7 @@ if(CHOLMOD_FOUND AND NOT TARGET CHOLMOD::CHOLMOD)
   add_library(CHOLMOD::CHOLMOD UNKNOWN IMPORTED)
   set_target_properties(CHOLMOD::CHOLMOD PROPERTIES
     IMPORTED_LOCATION "${CHOLMOD_LIBRARY}"
-    INTERFACE_SYSTEM_INCLUDE_DIRECTORIES "${CHOLMOD_INCLUDE_DIR}"
     INTERFACE_INCLUDE_DIRECTORIES "${CHOLMOD_INCLUDE_DIR}"
     INTERFACE_LINK_LIBRARIES "${SUITESPARSE_CONFIG_LIBRARY}")
-  # Static chain chosen by the top-level CMakeLists.txt (DELAYLMI_STATIC_DEPS).
-  if(CHOLMOD_STATIC_LIBRARIES)
-    list(GET CHOLMOD_STATIC_LIBRARIES 0 cholmod_static)
-    list(SUBLIST CHOLMOD_STATIC_LIBRARIES 1 -1 cholmod_static_deps)
-    set_target_properties(CHOLMOD::CHOLMOD PROPERTIES
-      IMPORTED_LOCATION "${cholmod_static}"
-      INTERFACE_LINK_LIBRARIES "${cholmod_static_deps}")
-  endif()
 endif()
+mark_as_advanced(CHOLMOD_INCLUDE_DIR CHOLMOD_LIBRARY SUITESPARSE_CONFIG_LIBRARY)

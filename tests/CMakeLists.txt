@@ -10,33 +10,23 @@ function(delaylmi_layer_tests layer label)
   target_include_directories(${layer}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_options(${layer}_tests PRIVATE ${DELAYLMI_LIGHT_OPTIMIZATION})
   target_link_libraries(${layer}_tests PRIVATE ${ARGN} GTest::gtest GTest::gtest_main GTest::gmock
-    delaylmi::fmt delaylmi_warnings)
+    fmt::fmt delaylmi_warnings)
   target_compile_definitions(${layer}_tests PRIVATE
     DELAYLMI_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
-    DELAYLMI_CLI_PATH="$<TARGET_FILE:delaylmi>")
+    DELAYLMI_CLI_PATH="$<TARGET_FILE:delaylmi>"
+    DELAYLMI_VERSION="${PROJECT_VERSION}")
   gtest_discover_tests(${layer}_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS "${layer};${label}" TIMEOUT 3000)
 endfunction()
 
 delaylmi_layer_tests(sdp fast sdp)
-# cholmod_metis_test.cpp calls CHOLMOD itself (its METIS ordering, external/metis_on_demand.cpp).
-target_link_libraries(sdp_tests PRIVATE CHOLMOD::CHOLMOD)
 # schur_assembly_test.cpp, constraint_operator_test.cpp, double_double_test.cpp and
 # extended_newton_test.cpp check solver internals (sdp/src).
 target_include_directories(sdp_tests PRIVATE ${PROJECT_SOURCE_DIR}/sdp/src)
 delaylmi_layer_tests(sdp_slow slow sdp)
-if(TARGET lmi)
-  delaylmi_layer_tests(lmi fast lmi sdp)
-endif()
+delaylmi_layer_tests(lmi fast lmi sdp)
 delaylmi_layer_tests(analysis fast analysis)
 delaylmi_layer_tests(problems fast problems analysis)
 delaylmi_layer_tests(cli fast sdp nlohmann_json::nlohmann_json)
 if(TARGET cli_tests)
   add_dependencies(cli_tests delaylmi)
-  if(DELAYLMI_METIS_ON_DEMAND)
-    target_compile_definitions(cli_tests PRIVATE DELAYLMI_METIS_ON_DEMAND=1)
-  endif()
-  if(DELAYLMI_STATIC_PROGRAM)  # a static `delaylmi` and its dynamic twin (cli/CMakeLists.txt)
-    target_compile_definitions(cli_tests PRIVATE DELAYLMI_STATIC_PROGRAM=1
-      DELAYLMI_NLP_PROGRAM_PATH="$<TARGET_FILE:delaylmi-nlp>")
-  endif()
 endif()

@@ -42,7 +42,10 @@ int run_solve(const SolveOptions& o) {
   settings.tol_infeas = o.tol;
   settings.max_iterations = o.max_iter;
   if (o.time_limit > 0) settings.time_limit_seconds = o.time_limit;
-  settings.threads = blas_threads_for(o.threads);
+  if (const std::string error = set_blas_threads(o.threads); !error.empty()) {
+    fmt::print(stderr, "error: {}\n", error);
+    return kExitInvalidInput;
+  }
   settings.schur_solver = o.schur == "dense"     ? sdp::SchurSolverKind::kDense
                           : o.schur == "cholmod" ? sdp::SchurSolverKind::kCholmod
                                                  : sdp::SchurSolverKind::kAuto;
@@ -106,7 +109,7 @@ int run_solve(const SolveOptions& o) {
         {"cone_seconds", result.info.cone_seconds},
         {"direction_seconds", result.info.direction_seconds},
         {"step_seconds", result.info.step_seconds},
-        {"threads", o.threads},
+        {"threads", blas_threads()},
         {"process_threads", process_threads()},
         {"direction", o.direction},
         {"schur_backend", result.info.schur_backend},
@@ -161,8 +164,8 @@ void register_sdp(CLI::App& app) {
                     "SDPT3/SeDuMi)")
       ->check(CLI::IsMember({"hkm", "nt"}));
   solve->add_option("--threads", o->threads,
-                    "BLAS threads (0: OPENBLAS_NUM_THREADS, else one per CPU)")
-      ->check(CLI::Range(0, 1024));
+                    "BLAS threads, at most the CPUs this process may run on (0: "
+                    "OPENBLAS_NUM_THREADS, else one per CPU)");
   solve->add_option("--extended-max-work", o->extended_max_work,
                     "Largest estimated operation count per iteration of the double-double "
                     "Newton system (NT direction) the end game may switch to when it stalls "

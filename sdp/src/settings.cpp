@@ -24,10 +24,6 @@ void Settings::validate() const {
     throw InvalidInput(fmt::format("Settings::max_iterations = {}: expected > 0 (100 works well)",
                                    max_iterations));
   }
-  if (threads < 0 || threads > 1024) {
-    throw InvalidInput(
-        fmt::format("Settings::threads = {}: expected 0 (BLAS default) or 1..1024", threads));
-  }
   if (!(time_limit_seconds > 0)) {
     throw InvalidInput(fmt::format(
         "Settings::time_limit_seconds = {}: expected > 0 (infinity for no limit)",

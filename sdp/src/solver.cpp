@@ -37,7 +37,6 @@
 #include "presolve_equalities.hpp"
 #include "schur_assembly.hpp"
 
-extern "C" void openblas_set_num_threads(int num_threads);  // OpenBLAS (cblas.h)
 #ifdef EIGEN_USE_BLAS
 // LAPACK (OpenBLAS): the inverse from a Cholesky factor (gfortran ABI: the length of `uplo`).
 extern "C" void dpotri_(const char* uplo, const int* n, double* a, const int* lda, int* info,
@@ -1862,7 +1861,6 @@ Result solve(const Problem& problem, const Settings& settings) {
     r.info.message = e.what();
     return r;
   }
-  if (settings.threads > 0) openblas_set_num_threads(settings.threads);
   const auto t0 = Clock::now();
   Result r = solve_with_equality_presolve(problem, settings);
   const bool failed = r.status == Status::kNumericalProblems ||

@@ -177,3 +177,33 @@ TEST(LmiExpressionTest, BadDataIsRejected) {
 
 }  // namespace
 }  // namespace delaylmi::lmi
+
+namespace delaylmi::lmi {
+namespace {
+
+// Eigen's lazy expressions (products, transposes, blocks, sums) enter the layer as the matrices
+// they stand for, without wrapping them in MatrixXd: the bounded-real lemma as a user writes it.
+TEST(LmiExpressionTest, EigenExpressionsAreConstants) {
+  Problem p;
+  const auto P = p.symmetric(3, "P");
+  const MatrixXd A = random_matrix(3, 3, 21);
+  const MatrixXd B = random_matrix(3, 2, 22);
+  const MatrixXd C = random_matrix(2, 3, 23);
+  const Expr lyap = A.transpose() * P + P * A + C.transpose() * C;
+  const Expr cross = P * B + C.transpose() * B.topRows(2);
+  const Expr M = block_matrix({{lyap, cross}, {star, B.transpose() * B - 2.0 * MatrixXd::Identity(2, 2)}});
+  const VectorXd y = random_point(p.num_scalars(), 24);
+  const MatrixXd Pv = p.value(P, y);
+  MatrixXd expected(5, 5);
+  expected.topLeftCorner(3, 3) = A.transpose() * Pv + Pv * A + C.transpose() * C;
+  expected.topRightCorner(3, 2) = Pv * B + C.transpose() * B.topRows(2);
+  expected.bottomLeftCorner(2, 3) = expected.topRightCorner(3, 2).transpose();
+  expected.bottomRightCorner(2, 2) = B.transpose() * B - 2.0 * MatrixXd::Identity(2, 2);
+  EXPECT_LT((M.evaluate(y) - expected).cwiseAbs().maxCoeff(), kTol);
+  // A constant product on its own, compared and added as an Expr.
+  const Expr sum = Expr(A * B) + (A * B).transpose().transpose();
+  EXPECT_LT((sum.evaluate(y) - 2 * A * B).cwiseAbs().maxCoeff(), kTol);
+}
+
+}  // namespace
+}  // namespace delaylmi::lmi

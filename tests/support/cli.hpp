@@ -34,7 +34,7 @@ class CliTest : public testing::Test {
     return run_program(DELAYLMI_CLI_PATH, args, env);
   }
 
-  // The same for another executable (a copy of the CLI, its dynamically linked twin).
+  // The same for another executable.
   [[nodiscard]] int run_program(const std::string& program, const std::string& args,
                                 const std::string& env = "") const {
     const std::string cmd = env + " '" + program + "' " + args + " > '" +

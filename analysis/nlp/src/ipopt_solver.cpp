@@ -1,10 +1,4 @@
 // The only file that touches Ipopt: an adapter from nlp::SmoothProblem to Ipopt's C interface.
-//
-// Ipopt is loaded at run time (dlopen), the first time a problem is solved with it, not linked:
-// a linked Ipopt makes every delaylmi process map Ipopt, MUMPS, SCOTCH, gfortran and a second,
-// dynamic OpenBLAS — measured ≈ 4–10 ms of start-up per process (more than solving a small
-// SDP), paid by every `delaylmi sdp solve` although only the receptance optimiser uses Ipopt.
-// The header is still used for the C types and prototypes (decltype only: no symbol is linked).
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -14,7 +8,6 @@
 #include <fmt/core.h>
 
 #include "analysis/nlp/smooth_problem.hpp"
-#include "dynamic_library.hpp"
 
 namespace delaylmi::analysis::nlp {
 namespace {
@@ -57,48 +50,6 @@ const char* status_sentence(ApplicationReturnStatus status) {
     default:
       return "internal error";
   }
-}
-
-// The entry points of Ipopt's C interface, resolved once per process.
-struct IpoptApi {
-  decltype(&CreateIpoptProblem) create = nullptr;
-  decltype(&FreeIpoptProblem) free = nullptr;
-  decltype(&AddIpoptStrOption) add_str = nullptr;
-  decltype(&AddIpoptNumOption) add_num = nullptr;
-  decltype(&AddIpoptIntOption) add_int = nullptr;
-  decltype(&SetIntermediateCallback) set_intermediate = nullptr;
-  decltype(&IpoptSolve) solve = nullptr;
-  std::string error;  // why Ipopt is unavailable (empty when loaded)
-};
-
-template <class F>
-bool resolve(void* lib, const char* name, F& f, std::string& error) {
-  return detail::resolve(lib, name, "Ipopt", f, error);
-}
-
-IpoptApi load_ipopt() {
-  IpoptApi api;
-  std::string tried;
-  void* lib = detail::open_first({DELAYLMI_IPOPT_LIBRARY, "libipopt.so.1", "libipopt.so"}, tried);
-  if (lib == nullptr) {
-    api.error = fmt::format(
-        "Ipopt could not be loaded (install the Debian package coinor-libipopt1v5): {}", tried);
-    return api;
-  }
-  // The handle is kept for the life of the process (Ipopt keeps static state).
-  resolve(lib, "CreateIpoptProblem", api.create, api.error);
-  resolve(lib, "FreeIpoptProblem", api.free, api.error);
-  resolve(lib, "AddIpoptStrOption", api.add_str, api.error);
-  resolve(lib, "AddIpoptNumOption", api.add_num, api.error);
-  resolve(lib, "AddIpoptIntOption", api.add_int, api.error);
-  resolve(lib, "SetIntermediateCallback", api.set_intermediate, api.error);
-  resolve(lib, "IpoptSolve", api.solve, api.error);
-  return api;
-}
-
-const IpoptApi& ipopt_api() {
-  static const IpoptApi api = load_ipopt();
-  return api;
 }
 
 // What the callbacks see (Ipopt's user_data).
@@ -231,28 +182,30 @@ Bool intermediate(Index /*alg_mod*/,
 // Owns an IpoptProblem.
 class Problem {
  public:
-  Problem(const IpoptApi& api, IpoptProblem p) : api_(api), p_(p) {}
+  explicit Problem(IpoptProblem p) : p_(p) {}
   Problem(const Problem&) = delete;
   Problem& operator=(const Problem&) = delete;
   ~Problem() {
-    if (p_ != nullptr) api_.free(p_);
+    if (p_ != nullptr) FreeIpoptProblem(p_);
   }
   [[nodiscard]] IpoptProblem get() const { return p_; }
 
   // Ipopt's C interface takes char*; it copies the strings.
   void set(std::string key, std::string value) {
-    require(api_.add_str(p_, key.data(), value.data()) != FALSE, key);
+    require(AddIpoptStrOption(p_, key.data(), value.data()) != FALSE, key);
   }
-  void set(std::string key, int value) { require(api_.add_int(p_, key.data(), value) != FALSE, key); }
+  void set(std::string key, int value) {
+    require(AddIpoptIntOption(p_, key.data(), value) != FALSE, key);
+  }
   void set(std::string key, double value) {
-    require(api_.add_num(p_, key.data(), value) != FALSE, key);
+    require(AddIpoptNumOption(p_, key.data(), value) != FALSE, key);
   }
 
  private:
   static void require(bool ok, const std::string& key) {
-    if (!ok) throw std::invalid_argument(fmt::format("nlp::solve_ipopt: Ipopt rejected option {}", key));
+    if (!ok)
+      throw std::invalid_argument(fmt::format("nlp::solve_ipopt: Ipopt rejected option {}", key));
   }
-  const IpoptApi& api_;
   IpoptProblem p_;
 };
 
@@ -268,21 +221,26 @@ SmoothOutcome solve_ipopt(const SmoothProblem& problem, const IpoptSettings& set
         "nlp::solve_ipopt: inconsistent problem sizes or missing callbacks");
   }
   SmoothOutcome out;
-  const IpoptApi& api = ipopt_api();
-  if (!api.error.empty()) {
-    out.message = api.error;
-    return out;
-  }
   Eigen::VectorXd xl = problem.x_lower.unaryExpr(&clamp_inf);
   Eigen::VectorXd xu = problem.x_upper.unaryExpr(&clamp_inf);
   Eigen::VectorXd gl = problem.g_lower.unaryExpr(&clamp_inf);
   Eigen::VectorXd gu = problem.g_upper.unaryExpr(&clamp_inf);
   const auto ni = static_cast<Index>(n);
   const auto mi = static_cast<Index>(m);
-  Problem ip(api,
-             api.create(ni, xl.data(), xu.data(), mi, gl.data(), gu.data(), ni * mi,
-                        ni * (ni + 1) / 2, /*C-style indices*/ 0, &eval_f, &eval_g, &eval_grad_f,
-                        &eval_jac_g, &eval_h));
+  Problem ip(CreateIpoptProblem(ni,
+                                xl.data(),
+                                xu.data(),
+                                mi,
+                                gl.data(),
+                                gu.data(),
+                                ni * mi,
+                                ni * (ni + 1) / 2,
+                                /*C-style indices*/ 0,
+                                &eval_f,
+                                &eval_g,
+                                &eval_grad_f,
+                                &eval_jac_g,
+                                &eval_h));
   if (ip.get() == nullptr) {
     out.message = "Ipopt rejected the problem definition";
     return out;
@@ -294,14 +252,13 @@ SmoothOutcome solve_ipopt(const SmoothProblem& problem, const IpoptSettings& set
   ip.set("tol", settings.tolerance);
   if (!problem.hessian) ip.set("hessian_approximation", std::string("limited-memory"));
   Context c{problem, out};
-  api.set_intermediate(ip.get(), &intermediate);
+  SetIntermediateCallback(ip.get(), &intermediate);
 
   Eigen::VectorXd x = problem.x_start;
   Eigen::VectorXd g = Eigen::VectorXd::Zero(m);
   double objective = 0;
-  const ApplicationReturnStatus status =
-      api.solve(ip.get(), x.data(), m > 0 ? g.data() : nullptr, &objective, nullptr, nullptr,
-                nullptr, &c);
+  const ApplicationReturnStatus status = IpoptSolve(
+      ip.get(), x.data(), m > 0 ? g.data() : nullptr, &objective, nullptr, nullptr, nullptr, &c);
   out.iterations = c.iterations;
   out.converged = status == Solve_Succeeded || status == Solved_To_Acceptable_Level;
   if (out.evaluations > 0) {

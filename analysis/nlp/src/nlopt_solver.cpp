@@ -1,4 +1,4 @@
-// The only file that includes NLopt's C++ wrapper (its C entry points: nlopt_on_demand.cpp).
+// The only file that includes NLopt: an adapter from a derivative-free minimisation to NLopt.
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -8,7 +8,6 @@
 #include <nlopt.hpp>
 
 #include "analysis/nlp/derivative_free.hpp"
-#include "nlopt_on_demand.hpp"
 
 namespace delaylmi::analysis::nlp {
 namespace {
@@ -95,13 +94,6 @@ NloptOutcome minimize_nlopt(const std::function<double(const Eigen::VectorXd&)>&
   const Eigen::Index n = start.size();
   if (n == 0 || lower.size() != n || upper.size() != n || settings.max_evaluations < 1) {
     throw std::invalid_argument("nlp::minimize_nlopt: inconsistent sizes or an empty budget");
-  }
-  if (const std::string& why = detail::nlopt_load_error(); !why.empty()) {
-    NloptOutcome out;
-    out.message = why;
-    out.x = start;
-    out.objective = std::numeric_limits<double>::infinity();
-    return out;
   }
   // NLopt's stochastic algorithms draw from one process-wide generator; seeding it here keeps
   // each run reproducible (calls from several threads at once would not be).

@@ -40,6 +40,11 @@ class Expr {
   Expr() = default;
   /// A constant matrix (checked for NaN/Inf).
   Expr(const Eigen::MatrixXd& constant);  // NOLINT(google-explicit-constructor): reads like math
+  /// Any other Eigen dense expression (a product, a transpose, a block, a sum of constants):
+  /// its value, so that `A.transpose() * P + P * A + C.transpose() * C` reads as in a paper.
+  template <class Derived>
+  Expr(const Eigen::MatrixBase<Derived>& constant)  // NOLINT(google-explicit-constructor)
+      : Expr(Eigen::MatrixXd(constant)) {}
   /// A constant scalar (1×1).
   Expr(double constant);  // NOLINT(google-explicit-constructor)
   /// Internal: a constant plus a coefficient matrix T ((rows·cols)×n), owned by problem `owner`.
@@ -128,6 +133,8 @@ class Cell {
   Cell(const Variable& v);                                 // NOLINT(google-explicit-constructor)
   Cell(const Expr& e) : v_(e) {}                           // NOLINT(google-explicit-constructor)
   Cell(const Eigen::MatrixXd& m) : v_(Expr(m)) {}          // NOLINT(google-explicit-constructor)
+  template <class Derived>
+  Cell(const Eigen::MatrixBase<Derived>& m) : v_(Expr(m)) {}  // NOLINT(google-explicit-constructor)
   Cell(double s) : v_(Expr(s)) {}                          // NOLINT(google-explicit-constructor)
   Cell(StarBlock /*unused*/) : v_(StarBlock{}) {}          // NOLINT(google-explicit-constructor)
   Cell(ZeroBlock /*unused*/) : v_(ZeroBlock{}) {}          // NOLINT(google-explicit-constructor)

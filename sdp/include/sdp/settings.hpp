@@ -29,10 +29,6 @@ struct Settings {
   double time_limit_seconds = std::numeric_limits<double>::infinity();
   double max_step_fraction = 0.95;  // fraction of the step to the boundary of the cone
   SchurSolverKind schur_solver = SchurSolverKind::kAuto;
-  /// Threads of the BLAS under Eigen and CHOLMOD (OpenBLAS). 1 gives bitwise-reproducible
-  /// runs; 0 leaves the BLAS's own setting (OPENBLAS_NUM_THREADS) alone. The BLAS thread
-  /// count is process-wide: the solver sets it at the start of solve().
-  int threads = 1;
   Direction direction = Direction::kHkm;
   /// End game in double-double arithmetic: once the method stops making progress near the
   /// optimum (the best iterate within 1000× the tolerances), the Newton system is assembled,
