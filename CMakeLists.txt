@@ -48,6 +48,7 @@ find_package(tomlplusplus REQUIRED)
 find_package(NLopt REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET GLOBAL ipopt)
+pkg_check_modules(GMPXX REQUIRED IMPORTED_TARGET GLOBAL gmpxx)  # exact rational arithmetic
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 

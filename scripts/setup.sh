@@ -10,7 +10,7 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 packages=(
   build-essential cmake pkg-config g++ clang libclang-rt-14-dev
   libeigen3-dev libsuitesparse-dev libopenblas-dev libopenblas-pthread-dev liblapack-dev
-  coinor-libipopt-dev libnlopt-cxx-dev
+  coinor-libipopt-dev libnlopt-cxx-dev libgmp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libtomlplusplus-dev libfmt-dev
   zlib1g-dev gnuplot-nox coinor-csdp sdpa

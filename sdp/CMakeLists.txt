@@ -7,7 +7,7 @@ target_include_directories(sdp
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(sdp
   PUBLIC Eigen3::Eigen LAPACK::LAPACK BLAS::BLAS
-  PRIVATE CHOLMOD::CHOLMOD ZLIB::ZLIB fmt::fmt $<BUILD_INTERFACE:delaylmi_warnings>)
+  PRIVATE CHOLMOD::CHOLMOD ZLIB::ZLIB PkgConfig::GMPXX fmt::fmt $<BUILD_INTERFACE:delaylmi_warnings>)
 if(DELAYLMI_USE_BLAS)
   target_compile_definitions(sdp PUBLIC EIGEN_USE_BLAS)
 endif()

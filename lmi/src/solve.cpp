@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include <Eigen/Eigenvalues>
 #include <fmt/format.h>
@@ -15,6 +16,8 @@
 namespace delaylmi::lmi {
 
 namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 constexpr double kRetryStepFraction = 0.85;
 
@@ -193,18 +196,27 @@ std::vector<ConstraintCheck> check_constraints(const Problem& problem,
       out.push_back(k);
       continue;
     }
+    sdp::DefinitenessProof proof;
     if (c.relation == Relation::kPsd) {
       k.size = e.rows();
       k.min_eigenvalue = lambda_min_sym(e);
       k.tolerance = check_tolerance * (1.0 + spectral_norm_sym(e));
       k.satisfied =
           k.min_eigenvalue >= k.margin - k.tolerance && (!c.strict || k.min_eigenvalue > 0.0);
+      // λmin ≥ ε, and > 0 for a strict constraint: with ε > 0 the first implies the second.
+      proof = sdp::prove_eigenvalue_bound(c.expr.constant(), c.expr.coefficients(), y, k.margin,
+                                          c.strict && k.margin <= 0);
     } else {
       k.size = e.size();
       k.min_eigenvalue = -e.cwiseAbs().maxCoeff();
       k.tolerance = check_tolerance * (1.0 + c.expr.constant().cwiseAbs().maxCoeff());
       k.satisfied = -k.min_eigenvalue <= k.tolerance;
+      proof = sdp::prove_zero(c.expr.constant(), c.expr.coefficients(), y);
     }
+    k.proof = proof.verdict;
+    k.proof_method = proof.method;
+    k.proved_lower_bound = proof.verdict == sdp::Verdict::kProved ? proof.lower_bound : -kInf;
+    k.proof_note = std::move(proof.reason);
     out.push_back(k);
   }
   return out;
@@ -222,6 +234,26 @@ const ConstraintCheck& Result::check(const std::string& name) const {
     if (c.name == name) return c;
   }
   throw InvalidModel(fmt::format("no checked constraint called '{}'", name));
+}
+
+bool Result::proved() const {
+  return ok() && std::all_of(checks.begin(), checks.end(), [](const ConstraintCheck& c) {
+           return c.proof == sdp::Verdict::kProved;
+         });
+}
+
+const char* Result::evidence() const {
+  if (proved()) return "proved";
+  return ok() ? "numerically verified" : "not verified";
+}
+
+double Result::proved_slack() const {
+  double w = kInf;
+  for (const ConstraintCheck& c : checks) {
+    if (c.relation != Relation::kPsd) continue;
+    w = std::min(w, c.proof == sdp::Verdict::kProved ? c.proved_lower_bound - c.margin : -kInf);
+  }
+  return w;
 }
 
 double Result::worst_slack() const {

@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <cholmod.h>
 #include <fmt/core.h>
+#include <gmp.h>
 
 extern "C" char* openblas_get_config(void);  // OpenBLAS (cblas.h)
 

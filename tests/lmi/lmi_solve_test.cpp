@@ -379,3 +379,63 @@ INSTANTIATE_TEST_SUITE_P(Backends,
 
 }  // namespace
 }  // namespace delaylmi::lmi
+
+namespace delaylmi::lmi {
+namespace {
+
+// A Lyapunov certificate of a stable A is proved, not only numerically verified: every
+// constraint's λmin bound holds for the exact matrices built from the returned point.
+TEST(LmiProofTest, StrictlyFeasibleLyapunovCertificatesAreProved) {
+  std::mt19937 g(17);
+  const MatrixXd A = with_abscissa(4, -0.5, g);
+  const Result r = lyapunov(A);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_TRUE(r.proved());
+  EXPECT_STREQ(r.evidence(), "proved");
+  for (const ConstraintCheck& c : r.checks) {
+    EXPECT_EQ(c.proof, sdp::Verdict::kProved) << c.name << ": " << c.proof_note;
+    EXPECT_LE(c.proved_lower_bound, c.min_eigenvalue);
+    EXPECT_GT(c.proved_lower_bound, c.margin);
+  }
+  EXPECT_GT(r.proved_slack(), 0);
+}
+
+// A point the numerical check accepts (λmin = −2⁻⁴⁰ ≈ −9e-13, within its tolerance) is refuted by
+// the proof; an exactly singular PSD point is proved for ⪰ 0 and refuted for ≻ 0.
+TEST(LmiProofTest, TheProofRefutesWhatTheToleranceAccepts) {
+  Problem p;
+  const auto P = p.symmetric(2, "P");
+  p.add("psd", P >= 0);
+  p.set_strict_epsilon(0);
+  p.add("pd", P > 0);
+  // P = [[1, 1], [1, 1 + d]] with y = (P11, P21, P22) in the layer's order.
+  for (const double d : {-std::ldexp(1.0, -40), 0.0}) {
+    MatrixXd value(2, 2);
+    value << 1, 1, 1, 1 + d;
+    VectorXd y = VectorXd::Zero(p.num_scalars());
+    // Find y by evaluating the variable's expression on unit vectors (its own layout).
+    for (Index k = 0; k < p.num_scalars(); ++k) {
+      VectorXd e = VectorXd::Zero(p.num_scalars());
+      e[k] = 1;
+      const MatrixXd basis = p.value(P, e);
+      for (Index i = 0; i < 2; ++i) {
+        for (Index j = 0; j <= i; ++j) {
+          if (basis(i, j) == 1) y[k] = value(i, j);
+        }
+      }
+    }
+    ASSERT_EQ(p.value(P, y), value);
+    const std::vector<ConstraintCheck> checks = check_constraints(p, y, 1e-7);
+    ASSERT_EQ(checks.size(), 2u);
+    EXPECT_TRUE(checks[0].satisfied) << "the numerical check accepts λmin = " << d / 2;
+    if (d < 0) {
+      EXPECT_EQ(checks[0].proof, sdp::Verdict::kRefuted) << checks[0].proof_note;
+    } else {
+      EXPECT_EQ(checks[0].proof, sdp::Verdict::kProved) << checks[0].proof_note;
+    }
+    EXPECT_EQ(checks[1].proof, sdp::Verdict::kRefuted) << checks[1].proof_note;
+  }
+}
+
+}  // namespace
+}  // namespace delaylmi::lmi

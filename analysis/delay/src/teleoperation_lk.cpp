@@ -2,6 +2,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
+#include <optional>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -9,6 +11,7 @@
 #include <analysis/delay/teleoperation_lk.hpp>
 #include <lmi/expression.hpp>
 #include <lmi/problem.hpp>
+#include <sdp/definiteness.hpp>
 
 namespace delaylmi::analysis::delay {
 
@@ -273,6 +276,44 @@ lmi::Problem margin_problem(const TeleoperationLmiData& data,
   return build(data, d, options, true).p;
 }
 
+namespace {
+
+// The proved margin: every strict LMI E_k satisfies λmin(E_k) > 0 (≥ ε with a fixed margin) for
+// the exact matrices at the returned point, and every other constraint is proved. A margined
+// constraint is E_k − t·I ⪰ 0 with t = y_t exactly, so λmin(E_k) ≥ b is λmin(E_k − t·I) ≥ b − t.
+std::optional<double> proved_margin(const Model& m, const lmi::Result& r, double eps) {
+  const double t = r.value(*m.t)(0, 0);
+  double margin = HUGE_VAL;
+  for (std::size_t i = 0; i < r.checks.size(); ++i) {
+    const lmi::ConstraintCheck& c = r.checks[i];
+    if (c.name == "t_at_most_1") continue;
+    const bool is_margined =
+        std::find(m.margined.begin(), m.margined.end(), c.name) != m.margined.end();
+    if (!is_margined) {
+      if (c.proof != sdp::Verdict::kProved) return std::nullopt;
+      continue;
+    }
+    const lmi::Expr& e = m.p.constraints()[i].expr;
+    // Threshold b − t with b = ε or b = 0 (strictly); ε − t rounded up two ulps, so that the
+    // proved bound implies λmin(E_k) ≥ ε for the exact difference too. −t is exact.
+    const double threshold =
+        eps > 0 ? std::nextafter(std::nextafter(eps - t, HUGE_VAL), HUGE_VAL) : -t;
+    const sdp::DefinitenessProof proof =
+        sdp::prove_eigenvalue_bound(e.constant(), e.coefficients(), *r.y, threshold, eps <= 0);
+    if (proof.verdict != sdp::Verdict::kProved) return std::nullopt;
+    // λmin(E_k) ≥ lower_bound + t, rounded down.
+    margin = std::min(margin, std::nextafter(std::nextafter(proof.lower_bound + t, -HUGE_VAL),
+                                             -HUGE_VAL));
+  }
+  if (eps > 0 ? !(margin >= eps) : !(margin > 0)) {
+    // The proofs imply the bound even where the rounded sum above falls a hair below it.
+    margin = eps > 0 ? eps : std::nextafter(0.0, 1.0);
+  }
+  return margin;
+}
+
+}  // namespace
+
 DelayTest test_delay(const TeleoperationLmiData& data, double reported, const LkOptions& options) {
   DelayTest out;
   out.delays = delays_for(reported, options.convention);
@@ -329,7 +370,11 @@ DelayTest test_delay(const TeleoperationLmiData& data, double reported, const Lk
   }
   out.verified_margin = verified;
   const double eps = options.strictness.epsilon;
-  out.feasible = others_ok && (eps > 0 ? verified >= eps : verified > 0);
+  out.numerically_feasible = others_ok && (eps > 0 ? verified >= eps : verified > 0);
+  out.proved_margin = proved_margin(m, r, eps);
+  out.proved_feasible = out.proved_margin.has_value();
+  out.feasible = options.decide_on == Evidence::kProved ? out.proved_feasible
+                                                         : out.numerically_feasible;
   return out;
 }
 
@@ -354,7 +399,13 @@ MaxDelayResult max_delay(const TeleoperationLmiData& data,
     s.step = ++step;
     s.delay = delay;
     s.margin = t.verified_margin;
+    s.proved_margin = t.proved_margin;
     s.feasible = t.feasible;
+    s.proved = t.proved_feasible;
+    if (t.proved_feasible && (!out.max_delay_proved || delay > *out.max_delay_proved))
+      out.max_delay_proved = delay;
+    if (t.numerically_feasible && (!out.max_delay_numeric || delay > *out.max_delay_numeric))
+      out.max_delay_numeric = delay;
     s.seconds = seconds_since(t0);
     s.phase = phase;
     out.solve_seconds += s.seconds;
@@ -448,6 +499,17 @@ DoaResult domain_of_attraction(const TeleoperationLmiData& data,
                   });
   if (out.omega_bar + out.rho2_term > 0)
     out.delta_max = 1.0 / std::sqrt(out.omega_bar + out.rho2_term);
+  out.proved = r.proved();
+  if (out.proved) {
+    // ω̄ at a proved feasible point bounds the optimum from above; rounded up term by term
+    // (at most 11 non-negative roundings: the factor covers them), then δmax rounded down.
+    double omega_up = out.rho2_term;
+    for (std::size_t k = 0; k < 5; ++k) omega_up += std::abs(out.contributions[k]);
+    omega_up *= 1 + 64 * std::numeric_limits<double>::epsilon();
+    if (omega_up > 0)
+      out.delta_max_proved = std::nextafter(1.0 / std::sqrt(omega_up), 0.0) *
+                             (1 - 4 * std::numeric_limits<double>::epsilon());
+  }
   return out;
 }
 

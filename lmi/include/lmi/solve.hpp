@@ -21,6 +21,7 @@
 /// names the worst violated constraint and by how much.
 
 #include <filesystem>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -28,6 +29,7 @@
 #include <Eigen/Core>
 
 #include <lmi/problem.hpp>
+#include <sdp/definiteness.hpp>
 #include <sdp/problem.hpp>
 #include <sdp/result.hpp>
 #include <sdp/settings.hpp>
@@ -137,7 +139,14 @@ struct ConstraintCheck {
   double margin = 0;          // ε of E ⪰ ε·I
   double min_eigenvalue = 0;  // λmin(E(y)) (kPsd); −max|E_ij(y)| (kEqual)
   double tolerance = 0;       // what λmin was allowed to fall below ε
-  bool satisfied = false;
+  bool satisfied = false;     // numerically verified: holds within `tolerance`
+  /// The proof at the point (sdp/definiteness.hpp), about the exact matrix built from the data
+  /// and y: kProved when λmin(E(y)) ≥ ε (and > 0 for a strict constraint) holds exactly, or, for
+  /// an equality, every entry is exactly 0; kRefuted when that is proved false.
+  sdp::Verdict proof = sdp::Verdict::kUndecided;
+  sdp::ProofMethod proof_method = sdp::ProofMethod::kNone;
+  double proved_lower_bound = -std::numeric_limits<double>::infinity();  // rigorous, ≤ λmin
+  std::string proof_note;  // how it was decided, or why not
 };
 
 struct Result {
@@ -171,11 +180,19 @@ struct Result {
   [[nodiscard]] bool ok() const {
     return status == Status::kOptimal || status == Status::kFeasible;
   }
+  /// True when ok() and every constraint is proved at the point (not only numerically verified).
+  [[nodiscard]] bool proved() const;
+  /// "proved" when proved(), "numerically verified" when only ok(), else "not verified".
+  [[nodiscard]] const char* evidence() const;
+  /// The smallest proved lower bound of λmin − ε over the inequality constraints (−∞ when one is
+  /// not proved): the proved uniform margin.
+  [[nodiscard]] double proved_slack() const;
 };
 
 /// Checks every constraint of `problem` at y (all scalars).
 /// Checks every constraint of `problem` at y (all scalars) against its own margin, or against
-/// `margins` (one per constraint) when given.
+/// `margins` (one per constraint) when given: numerically (λmin within the tolerance) and by a
+/// proof (ConstraintCheck::proof).
 [[nodiscard]] std::vector<ConstraintCheck> check_constraints(
     const Problem& problem,
     const Eigen::VectorXd& y,

@@ -6,7 +6,7 @@
 
 namespace delaylmi::sdp {
 
-/// {name, version} of Eigen, the BLAS/LAPACK (OpenBLAS's configuration string) and CHOLMOD.
+/// {name, version} of Eigen, the BLAS/LAPACK (OpenBLAS's configuration string) and CHOLMOD and GMP.
 std::vector<std::pair<std::string, std::string>> dependency_versions();
 
 }  // namespace delaylmi::sdp

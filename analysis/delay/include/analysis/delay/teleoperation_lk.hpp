@@ -65,8 +65,13 @@ struct Strictness {
   bool margin_on_X = true;
 };
 
+/// Which verdict decides a delay: a proof about the exact matrices built from the returned point
+/// (sdp/definiteness.hpp; rounding cannot fool it), or the double-precision check of λmin.
+enum class Evidence { kProved, kNumeric };
+
 struct LkOptions {
   Lemma lemma = Lemma::kImproved;
+  Evidence decide_on = Evidence::kProved;
   DelayConvention convention = DelayConvention::kTotal;
   Strictness strictness;
   bool include_lmi9 = true;           // drop it only to reproduce variant G (19.99 s)
@@ -89,7 +94,11 @@ struct Delays {
 /// One feasibility SDP (margin form, spec §5) at one delay.
 struct DelayTest {
   Delays delays;
-  bool feasible = false;
+  bool feasible = false;  // the verdict LkOptions::decide_on chose
+  bool numerically_feasible = false;  // every LMI's λmin, computed in double, passes
+  bool proved_feasible = false;       // proved for the exact matrices at the returned point
+  /// Rigorous lower bound on min λmin over the strict LMIs (engaged when every one is proved).
+  std::optional<double> proved_margin;
   /// Optimal margin t* reported by the solver (engaged when it returned a point).
   std::optional<double> margin;
   /// min over the strict LMIs of λmin at the returned point, recomputed; the verdict uses it.
@@ -130,7 +139,9 @@ struct BisectionStep {
   int step = 0;
   double delay = 0;
   std::optional<double> margin;  // verified margin
-  bool feasible = false;
+  std::optional<double> proved_margin;
+  bool feasible = false;  // the deciding verdict
+  bool proved = false;
   double seconds = 0;
   std::string phase;  // "start", "expand", "bisect"
 };
@@ -139,6 +150,11 @@ struct MaxDelayResult {
   bool found = false;           // a bracket [lo feasible, hi infeasible] was found and narrowed
   double max_delay = 0;         // lo: the largest delay certified feasible
   double infeasible_above = 0;  // hi: the smallest delay found not feasible
+  /// The largest delay tested whose certificate is proved, and the largest tested that is
+  /// numerically verified (the search brackets on LkOptions::decide_on; the other verdict is
+  /// reported for the delays it tried).
+  std::optional<double> max_delay_proved;
+  std::optional<double> max_delay_numeric;
   DelayTest at_bound;           // the test at max_delay (certificate)
   DelayTest above_bound;        // the test at infeasible_above
   std::vector<BisectionStep> steps;
@@ -164,6 +180,10 @@ struct DoaResult {
   bool certified = false;
   bool optimal = false;  // the solver certified optimality as well (gap within tolerance)
   double delta_max = 0;
+  /// Every LMI proved at the returned point: ω̄ rounded up is then a rigorous upper bound of the
+  /// optimal ω̄ and delta_max_proved = 1/√(ω̄ + ϱ) rounded down a proved lower bound of δmax.
+  bool proved = false;
+  std::optional<double> delta_max_proved;
   double omega_bar = 0;
   std::array<double, 5> omega{};          // ω1..ω5
   std::array<double, 5> weights{};        // 1, d2, ½dm2², ½ds2², ½d2³
