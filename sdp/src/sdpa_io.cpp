@@ -776,6 +776,7 @@ SdpaReport to_sdpa_convention(const Result& result) {
   r.relative_complementarity = result.info.complementarity_rel;
   r.primal_infeasibility = result.info.dual_infeasibility;
   r.dual_infeasibility = result.info.primal_infeasibility;
+  r.message = swap_primal_dual_names(result.info.message);
   return r;
 }
 

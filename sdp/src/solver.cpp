@@ -26,14 +26,18 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <new>
 #include <utility>
 #include <vector>
 
 #include <fmt/core.h>
 
+#include "certificate_check.hpp"
 #include "constraint_operator.hpp"
+#include "dependent_rows.hpp"
 #include "double_double.hpp"
 #include "extended_newton.hpp"
+#include "memory_estimate.hpp"
 #include "presolve_equalities.hpp"
 #include "schur_assembly.hpp"
 
@@ -48,6 +52,7 @@ namespace delaylmi::sdp {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+using detail::GramFactor;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kStallIterations = 10;  // iterations without progress (see run())
 // A shorter stall: this many iterations without progress, each with both step lengths below
@@ -296,19 +301,6 @@ double negative_part_of_min_eigenvalue(const BlockMatrix& V, const std::vector<B
   }
   return std::max(0.0, -lmin);
 }
-
-/// The Cholesky factor of the scaled Gram matrix Gs = D⁻¹ G D⁻¹ (G_ij = <A_i, A_j>,
-/// D = diag ‖A_i‖_F) that the dependency presolve computed: G⁻¹ = D⁻¹ Gs⁻¹ D⁻¹.
-struct GramFactor {
-  Eigen::MatrixXd L;          // lower triangle significant
-  std::vector<double> norms;  // D
-  void solve(Eigen::VectorXd& x) const {
-    for (Index i = 0; i < x.size(); ++i) x[i] /= norms[static_cast<std::size_t>(i)];
-    L.triangularView<Eigen::Lower>().solveInPlace(x);
-    L.triangularView<Eigen::Lower>().transpose().solveInPlace(x);
-    for (Index i = 0; i < x.size(); ++i) x[i] /= norms[static_cast<std::size_t>(i)];
-  }
-};
 
 class Ipm {
  public:
@@ -987,18 +979,7 @@ std::optional<Certificate> Ipm::primal_infeasibility_certificate() const {
   Certificate c;
   c.kind = Certificate::Kind::kPrimalInfeasible;
   c.y = y_ / r_.dobj;
-  const BlockMatrix Aty = apply_At(p_, c.y);
-  double lmax = -kInf;
-  for (std::size_t k = 0; k < p_.blocks.size(); ++k) {
-    if (is_diag(k)) {
-      lmax = std::max(lmax, Aty.blocks[k].maxCoeff());
-    } else {
-      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Aty.blocks[k], Eigen::EigenvaluesOnly);
-      lmax = std::max(lmax, es.eigenvalues()(es.eigenvalues().size() - 1));
-    }
-  }
-  c.violation = std::max(0.0, lmax);
-  if (!(c.violation <= s_.tol_infeas)) return std::nullopt;
+  if (!detail::certificate_stands(p_, c, s_, {&X_, nullptr, nullptr})) return std::nullopt;
   return c;
 }
 
@@ -1013,7 +994,11 @@ std::optional<Certificate> Ipm::dual_infeasibility_certificate() const {
   c.X = X_;
   for (auto& b : c.X.blocks) b /= -r_.pobj;
   c.violation = apply_A(p_, c.X).norm();  // recomputed from the data
-  if (c.violation <= s_.tol_infeas) return c;
+  const detail::RayEvidence evidence{nullptr, &y_, &Z_};
+  if (c.violation <= s_.tol_infeas) {
+    if (!detail::certificate_stands(p_, c, s_, evidence)) return std::nullopt;
+    return c;
+  }
   // Not yet a ray to tolerance, but close: remove A(X̂) by the least-squares correction
   // X̃ = X̂ − A*(G⁻¹ A(X̂)) (the Gram matrix, as in polish) and accept X̃ / (−<C,X̃>) if it
   // is still positive semidefinite (smallest eigenvalue ≥ 0) — often several iterations
@@ -1031,8 +1016,7 @@ std::optional<Certificate> Ipm::dual_infeasibility_certificate() const {
   if (!(cx < 0)) return std::nullopt;
   for (auto& b : c.X.blocks) b /= -cx;
   if (!(min_eigenvalue(c.X, p_.blocks) >= 0)) return std::nullopt;
-  c.violation = apply_A(p_, c.X).norm();
-  if (!(c.violation <= s_.tol_infeas)) return std::nullopt;
+  if (!detail::certificate_stands(p_, c, s_, evidence)) return std::nullopt;
   return c;
 }
 
@@ -1135,14 +1119,16 @@ std::optional<Result> Ipm::check_termination(int k) {
   }
   if (k >= s_.max_iterations) {
     restore_best();
+    if (measure(r_) <= 1.0) return finish(Status::kOptimal, optimal_message());
     return finish(Status::kMaxIterations,
                   fmt::format("iteration limit {} reached; best iterate: {}", s_.max_iterations,
                               residual_text()));
   }
   if (seconds_since(t0_) > s_.time_limit_seconds) {
     restore_best();
-    return finish(Status::kMaxIterations,
-                  fmt::format("time limit {} s reached after {} iterations; best iterate: {}",
+    if (measure(r_) <= 1.0) return finish(Status::kOptimal, optimal_message());
+    return finish(Status::kTimeLimit,
+                  fmt::format("time limit {:g} s reached after {} iterations; best iterate: {}",
                               s_.time_limit_seconds, k, residual_text()));
   }
   return std::nullopt;
@@ -1464,207 +1450,33 @@ Result Ipm::run(Clock::time_point t0) {
   }
 }
 
-/// Linearly dependent constraints make M singular for every X, Z. They are found once from
-/// the Gram matrix G_ij = <A_i, A_j> (M at X = Z = I), scaled to unit diagonal and factored
-/// by LDLᵀ with diagonal pivoting: pivots below kDependencyTol mark dependent rows.
-/// A dependent row i = Σ c_j A_j (j kept) is redundant when b_i = Σ c_j b_j; otherwise
-/// y = e_i − Σ c_j e_j has A*(y) = 0 and bᵀy ≠ 0, a Farkas certificate that (P) is infeasible.
-struct Presolve {
-  std::vector<Index> keep;            // constraints passed to the interior-point method
-  std::optional<Certificate> farkas;  // (P) infeasible from inconsistent dependent rows
-  Index removed = 0;
-  std::optional<GramFactor> gram;     // from the fast path (no dependent rows)
-};
-constexpr double kDependencyTol = 1e-12;
-
-/// Fast path of the dependency check: true when the scaled Gram matrix Gs = D⁻¹ G D⁻¹
-/// (D = diag ‖A_i‖_F, unit diagonal) is clearly positive definite: its blocked Cholesky
-/// factor exists with every pivot above kDependencyTol, and inverse iteration with that factor
-/// (a deterministic start, four steps: a near-dependency is an isolated tiny eigenvalue, which
-/// dominates G⁻¹ after one step) estimates λmin(Gs) above 100·kDependencyTol. Otherwise the
-/// pivoted LDLᵀ below decides. `G` (lower triangle) is overwritten by the factor.
-bool no_dependent_rows(Eigen::MatrixXd& G, const std::vector<double>& norms) {
-  const Index m = G.rows();
-  for (Index j = 0; j < m; ++j) {
-    const double nj = norms[static_cast<std::size_t>(j)];
-    for (Index i = j; i < m; ++i) G(i, j) /= norms[static_cast<std::size_t>(i)] * nj;
-  }
-  const Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(G);  // in place: no m×m copy
-  if (llt.info() != Eigen::Success) return false;
-  const Eigen::VectorXd pivots = llt.matrixLLT().diagonal().array().square();
-  if (!pivots.allFinite() || !(pivots.minCoeff() > kDependencyTol)) return false;
-  Eigen::VectorXd v(m);
-  for (Index i = 0; i < m; ++i) v[i] = 1.0 + 0.5 * std::sin(0.7 * static_cast<double>(i) + 0.3);
-  v.normalize();
-  double rayleigh_inverse = 0;  // vᵀ Gs⁻¹ v ≤ 1/λmin
-  for (int it = 0; it < 4; ++it) {
-    Eigen::VectorXd w = llt.solve(v);
-    rayleigh_inverse = v.dot(w);
-    const double nw = w.norm();
-    if (!std::isfinite(nw) || !(nw > 0)) return false;
-    v = w / nw;
-  }
-  return rayleigh_inverse > 0 && 1.0 / rayleigh_inverse > 100 * kDependencyTol;
-}
-
-Presolve find_dependent_constraints(const Problem& p, detail::SchurAssembler& assembler) {
-  Presolve out;
-  const Index m = p.num_constraints();
-  std::vector<double> norms(static_cast<std::size_t>(m));
-  for (Index i = 0; i < m; ++i) norms[static_cast<std::size_t>(i)] = frobenius_norm(p.A[static_cast<std::size_t>(i)]);
-  // Dense Gram matrix only when M is dense anyway (the sparse path checks zero rows only).
-  std::vector<Index> nonzero;
-  for (Index i = 0; i < m; ++i) {
-    if (norms[static_cast<std::size_t>(i)] > 0) nonzero.push_back(i);
-  }
-  Eigen::MatrixXd G;
-  const bool dense_check = assembler.density() >= 0.2 || m < 100;
-  if (dense_check && !nonzero.empty()) {
-    SchurMatrix gram;
-    assembler.prepare(SchurStorage::kDense, gram);
-    BlockMatrix I = zeros(p.blocks);
-    for (std::size_t k = 0; k < p.blocks.size(); ++k) {
-      if (p.blocks[k].kind == BlockKind::kDiagonal) {
-        I.blocks[k].setOnes();
-      } else {
-        I.blocks[k].setIdentity();
-      }
-    }
-    assembler.assemble(I, I, gram);
-    if (static_cast<Index>(nonzero.size()) == m && no_dependent_rows(gram.dense, norms)) {
-      out.keep = nonzero;
-      out.gram = GramFactor{std::move(gram.dense), std::move(norms)};
-      return out;
-    }
-    assembler.assemble(I, I, gram);  // no_dependent_rows factored it in place
-    G = gram.dense.selfadjointView<Eigen::Lower>();
-  }
-  std::vector<Index> dependent;
-  for (Index i = 0; i < m; ++i) {
-    if (!(norms[static_cast<std::size_t>(i)] > 0)) dependent.push_back(i);
-  }
-  if (G.size() > 0) {
-    const auto nz = static_cast<Index>(nonzero.size());
-    Eigen::MatrixXd Gn(nz, nz);
-    for (Index a = 0; a < nz; ++a) {
-      for (Index b = 0; b < nz; ++b) {
-        const auto i = nonzero[static_cast<std::size_t>(a)];
-        const auto j = nonzero[static_cast<std::size_t>(b)];
-        Gn(a, b) = G(i, j) / (norms[static_cast<std::size_t>(i)] * norms[static_cast<std::size_t>(j)]);
-      }
-    }
-    Eigen::LDLT<Eigen::MatrixXd> ldlt(Gn);
-    const Eigen::VectorXd d = ldlt.vectorD();
-    const auto& perm = ldlt.transpositionsP();
-    // Apply the transpositions to find which original index sits at each pivot position.
-    std::vector<Index> order(static_cast<std::size_t>(nz));
-    for (Index a = 0; a < nz; ++a) order[static_cast<std::size_t>(a)] = a;
-    for (Index a = 0; a < nz; ++a) std::swap(order[static_cast<std::size_t>(a)], order[static_cast<std::size_t>(perm.coeff(a))]);
-    std::vector<bool> is_dep(static_cast<std::size_t>(nz), false);
-    for (Index a = 0; a < nz; ++a) {
-      if (!(d[a] > kDependencyTol)) is_dep[static_cast<std::size_t>(order[static_cast<std::size_t>(a)])] = true;
-    }
-    std::vector<Index> kept_local;
-    for (Index a = 0; a < nz; ++a) {
-      if (is_dep[static_cast<std::size_t>(a)]) {
-        dependent.push_back(nonzero[static_cast<std::size_t>(a)]);
-      } else {
-        kept_local.push_back(a);
-        out.keep.push_back(nonzero[static_cast<std::size_t>(a)]);
-      }
-    }
-    std::sort(dependent.begin(), dependent.end());
-    // Consistency of each dependent row: A_i = Σ c_j A_j ⇒ need b_i = Σ c_j b_j.
-    if (!dependent.empty() && !out.keep.empty()) {
-      const auto r = static_cast<Index>(out.keep.size());
-      Eigen::MatrixXd Gkk(r, r);
-      for (Index a = 0; a < r; ++a)
-        for (Index b = 0; b < r; ++b) Gkk(a, b) = G(out.keep[static_cast<std::size_t>(a)], out.keep[static_cast<std::size_t>(b)]);
-      const Eigen::LDLT<Eigen::MatrixXd> kk(Gkk);
-      Eigen::VectorXd bk(r);
-      for (Index a = 0; a < r; ++a) bk[a] = p.b[out.keep[static_cast<std::size_t>(a)]];
-      for (const Index i : dependent) {
-        Eigen::VectorXd gi(r);
-        for (Index a = 0; a < r; ++a) gi[a] = G(out.keep[static_cast<std::size_t>(a)], i);
-        const Eigen::VectorXd c = kk.solve(gi);
-        const double predicted = c.dot(bk);
-        const double scale = 1 + std::abs(p.b[i]) + c.cwiseAbs().dot(bk.cwiseAbs());
-        if (std::abs(p.b[i] - predicted) > 1e-9 * scale) {
-          Certificate cert;
-          cert.kind = Certificate::Kind::kPrimalInfeasible;
-          cert.y = Eigen::VectorXd::Zero(m);
-          cert.y[i] = 1;
-          for (Index a = 0; a < r; ++a) cert.y[out.keep[static_cast<std::size_t>(a)]] = -c[a];
-          cert.y /= p.b.dot(cert.y);
-          out.farkas = std::move(cert);
-          break;
-        }
-      }
-    }
-  } else {
-    out.keep = nonzero;
-  }
-  for (const Index i : dependent) {
-    if (!(norms[static_cast<std::size_t>(i)] > 0) && p.b[i] != 0 && !out.farkas) {
-      Certificate cert;  // A_i = 0 but b_i ≠ 0
-      cert.kind = Certificate::Kind::kPrimalInfeasible;
-      cert.y = Eigen::VectorXd::Zero(m);
-      cert.y[i] = 1 / p.b[i];
-      out.farkas = std::move(cert);
-    }
-  }
-  out.removed = static_cast<Index>(dependent.size());
-  return out;
-}
-
-double certificate_violation(const Problem& p, const Eigen::VectorXd& y) {
-  const BlockMatrix Aty = apply_At(p, y);
-  double lmax = 0;
-  for (std::size_t k = 0; k < p.blocks.size(); ++k) {
-    if (p.blocks[k].kind == BlockKind::kDiagonal) {
-      lmax = std::max(lmax, Aty.blocks[k].maxCoeff());
-    } else {
-      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Aty.blocks[k], Eigen::EigenvaluesOnly);
-      lmax = std::max(lmax, es.eigenvalues()(es.eigenvalues().size() - 1));
-    }
-  }
-  return lmax;
-}
-
 }  // namespace
 
 namespace {
 
-/// Presolve (dependent constraints) and the interior-point method, on validated data.
-Result solve_validated(const Problem& problem, const Settings& settings) {
-  const auto t0 = Clock::now();
-  detail::SchurAssembler assembler(problem);
-  Presolve pre = find_dependent_constraints(problem, assembler);
-  const Index m = problem.num_constraints();
-  if (pre.farkas) {
-    Result r;
-    r.status = Status::kPrimalInfeasible;
-    pre.farkas->violation = certificate_violation(problem, pre.farkas->y);
-    r.info.message = fmt::format(
-        "primal infeasible: linearly dependent constraints with inconsistent right-hand sides "
-        "(Farkas y with A*(y) = 0 up to {:.2e}, bᵀy = 1)",
-        pre.farkas->violation);
-    r.certificate = std::move(pre.farkas);
-    r.info.solve_seconds = seconds_since(t0);
+void evaluate(const Problem& p, const Solution& s, Info& info);
+
+/// The interior-point method on `work` without the redundant rows of `pre` (their multipliers
+/// are 0: A*(y) is unchanged), or with every row when there are none or when the rows turn
+/// out not to be implied. `assembler` was built from `work`; `note` is added to the message.
+Result solve_rows(const Problem& work, detail::DependentRows& pre,
+                  detail::SchurAssembler assembler, const Settings& settings,
+                  Clock::time_point t0, std::string note) {
+  auto solve_all_rows = [&] {
+    Ipm ipm(work, settings, std::move(assembler), std::move(pre.gram));
+    Result r = ipm.run(t0);
+    r.info.message += note;
     return r;
-  }
-  if (pre.removed == 0) {
-    Ipm ipm(problem, settings, std::move(assembler), std::move(pre.gram));
-    return ipm.run(t0);
-  }
-  // Solve without the redundant rows; their multipliers are 0 (A*(y) is unchanged).
+  };
+  if (pre.removed == 0) return solve_all_rows();
+  const Index m = work.num_constraints();
   Problem reduced;
-  reduced.blocks = problem.blocks;
-  reduced.C = problem.C;
+  reduced.blocks = work.blocks;
+  reduced.C = work.C;
   reduced.b.resize(static_cast<Index>(pre.keep.size()));
   for (std::size_t a = 0; a < pre.keep.size(); ++a) {
-    reduced.A.push_back(problem.A[static_cast<std::size_t>(pre.keep[a])]);
-    reduced.b[static_cast<Index>(a)] = problem.b[pre.keep[a]];
+    reduced.A.push_back(work.A[static_cast<std::size_t>(pre.keep[a])]);
+    reduced.b[static_cast<Index>(a)] = work.b[pre.keep[a]];
   }
   Ipm ipm(reduced, settings, detail::SchurAssembler(reduced));
   Result r = ipm.run(t0);
@@ -1679,17 +1491,103 @@ Result solve_validated(const Problem& problem, const Settings& settings) {
     r.certificate->y = expand(r.certificate->y);
   }
   // Residuals of the full problem: the removed rows are implied up to rounding; recompute.
-  const Eigen::VectorXd Rp = problem.b - apply_A(problem, r.last_iterate.X);
-  r.info.primal_infeasibility = Rp.norm() / (1 + problem.b.norm());
+  const Eigen::VectorXd Rp = work.b - apply_A(work, r.last_iterate.X);
+  r.info.primal_infeasibility = Rp.norm() / (1 + work.b.norm());
   if (r.status == Status::kOptimal && !(r.info.primal_infeasibility <= settings.tol_feas_rel)) {
+    // The removed rows were only nearly implied: solve with every row instead.
+    note += fmt::format(" (the problem without {} nearly dependent rows violated them by {:.2e}: "
+                        "solved with every row)",
+                        pre.removed, r.info.primal_infeasibility);
+    pre.gram.reset();
+    return solve_all_rows();
+  }
+  r.info.message += fmt::format(" ({} linearly dependent constraints removed)", pre.removed) + note;
+  return r;
+}
+
+/// Presolve (dependent constraints) and the interior-point method, on validated data.
+Result solve_validated(const Problem& problem, const Settings& settings) {
+  const auto t0 = Clock::now();
+  detail::SchurAssembler assembler(problem);
+  const Index m = problem.num_constraints();
+  // Before the first block-sized allocation (the presolve's identity): refuse a solve that
+  // cannot fit. M is dense unless run() will choose CHOLMOD for it.
+  const bool sparse_schur = settings.schur_solver == SchurSolverKind::kCholmod ||
+                            (settings.schur_solver == SchurSolverKind::kAuto && m >= 100 &&
+                             assembler.density() < 0.2);
+  if (auto refusal =
+          detail::refuse_memory(problem, sparse_schur ? assembler.density() : 1.0, settings)) {
+    Result r;
+    r.status = Status::kOutOfMemory;
+    r.info.message = std::move(*refusal);
+    r.info.solve_seconds = seconds_since(t0);
+    return r;
+  }
+  detail::DependentRows pre = detail::find_dependent_constraints(problem, assembler);
+  std::string note;
+  if (pre.farkas) {
+    std::string why;
+    if (detail::certificate_stands(problem, *pre.farkas, settings, {}, &why)) {
+      Result r;
+      r.status = Status::kPrimalInfeasible;
+      r.info.message = fmt::format(
+          "primal infeasible: linearly dependent constraints with inconsistent right-hand sides "
+          "(Farkas y with bᵀy = 1 and A*(y) = 0 up to {:.2e})",
+          pre.farkas->violation);
+      r.certificate = std::move(pre.farkas);
+      r.info.solve_seconds = seconds_since(t0);
+      return r;
+    }
+    // Refused (a ray of huge y, whose rounding exceeds the tolerance): all rows are kept.
+    note += fmt::format(" (dependent constraints with inconsistent right-hand sides kept: their "
+                        "ray does not pass the certificate test: {})",
+                        why);
+    pre.removed = 0;
+    pre.gram.reset();
+    pre.near_dependent.clear();
+  }
+  if (pre.near_dependent.empty()) {
+    Result r = solve_rows(problem, pre, std::move(assembler), settings, t0, note);
+    r.info.solve_seconds = seconds_since(t0);
+    return r;
+  }
+  // Nearly dependent rows: solved as their residuals, the result mapped back and re-verified.
+  std::vector<double> scales;
+  const Problem work = detail::transform_near_dependent(problem, pre.near_dependent, scales);
+  note += fmt::format(" ({} nearly dependent constraint(s) kept as their residual: not "
+                      "consistent, not exactly dependent)",
+                      pre.near_dependent.size());
+  Result r = solve_rows(work, pre, detail::SchurAssembler(work), settings, t0, note);
+  auto back = [&](Eigen::VectorXd& y) {
+    if (y.size() == m) y = detail::untransform_y(pre.near_dependent, scales, y);
+  };
+  back(r.last_iterate.y);
+  if (r.solution) back(r.solution->y);
+  if (r.certificate && r.certificate->kind == Certificate::Kind::kPrimalInfeasible) {
+    back(r.certificate->y);
+  }
+  const Solution& point = r.solution ? *r.solution : r.last_iterate;
+  if (point.X.blocks.size() == problem.blocks.size() && point.y.size() == m) {
+    evaluate(problem, point, r.info);
+  }
+  if (r.status == Status::kOptimal &&
+      !(r.info.primal_infeasibility <= settings.tol_feas_rel &&
+        r.info.dual_infeasibility <= settings.tol_feas_rel)) {
     r.status = Status::kNumericalProblems;
     r.solution.reset();
     r.info.message = fmt::format(
-        "the reduced problem was solved but the {} removed dependent rows are violated by "
-        "{:.2e} (relative)",
-        pre.removed, r.info.primal_infeasibility);
-  } else {
-    r.info.message += fmt::format(" ({} linearly dependent constraints removed)", pre.removed);
+        "the problem with nearly dependent rows replaced by their residuals was solved, but on "
+        "the original rows: primal infeasibility {:.2e}, dual infeasibility {:.2e}",
+        r.info.primal_infeasibility, r.info.dual_infeasibility);
+  }
+  if (r.certificate) {
+    std::string why;
+    const detail::RayEvidence evidence{&r.last_iterate.X, &r.last_iterate.y, &r.last_iterate.Z};
+    if (!detail::certificate_stands(problem, *r.certificate, settings, evidence, &why)) {
+      r.status = Status::kNumericalProblems;
+      r.info.message += "; the certificate mapped back to the original rows fails: " + why;
+      r.certificate.reset();
+    }
   }
   r.info.solve_seconds = seconds_since(t0);
   return r;
@@ -1723,7 +1621,8 @@ SparseSymMatrix combine(const SparseSymMatrix& A, double a, const SparseSymMatri
 /// A Farkas ray for (D) as an SDP of its own (used when the main iteration could not reach
 /// one): min tr X s.t. A(X) = 0, <C,X> = −1, X ⪰ 0. Its dual, max −y₀ s.t.
 /// Σ y_i A_i + y₀C ⪯ I, is strictly feasible, so the method converges when a ray exists.
-std::optional<Certificate> dual_ray(const Problem& p, const Settings& settings) {
+std::optional<Certificate> dual_ray(const Problem& p, const Settings& settings,
+                                    const detail::RayEvidence& evidence) {
   Problem aux;
   aux.blocks = p.blocks;
   aux.A = p.A;
@@ -1740,15 +1639,15 @@ std::optional<Certificate> dual_ray(const Problem& p, const Settings& settings) 
   if (!(cx < 0)) return std::nullopt;
   for (auto& b : c.X.blocks) b /= -cx;
   if (!(min_eigenvalue(c.X, p.blocks) >= 0)) return std::nullopt;
-  c.violation = apply_A(p, c.X).norm();
-  if (!(c.violation <= settings.tol_infeas)) return std::nullopt;
+  if (!detail::certificate_stands(p, c, settings, evidence)) return std::nullopt;
   return c;
 }
 
 /// A Farkas ray for (P): y with bᵀy = 1 minimising t = λmax(A*(y)). With j = argmax |b_j|,
 /// y_j = (1 − Σ_{i≠j} b_i y_i)/b_j and Â_i = A_i − (b_i/b_j) A_j:
 /// max −t s.t. Σ_{i≠j} y_i Â_i − t I ⪯ −A_j/b_j. The ray certifies (P) infeasible if t ≤ tol.
-std::optional<Certificate> primal_ray(const Problem& p, const Settings& settings) {
+std::optional<Certificate> primal_ray(const Problem& p, const Settings& settings,
+                                      const detail::RayEvidence& evidence) {
   const Index m = p.num_constraints();
   if (m == 0) return std::nullopt;
   Index j = 0;
@@ -1778,9 +1677,7 @@ std::optional<Certificate> primal_ray(const Problem& p, const Settings& settings
     rest += p.b[i] * c.y[i];
   }
   c.y[j] = (1 - rest) / bj;
-  c.violation = certificate_violation(p, c.y);
-  if (!(c.violation <= settings.tol_infeas)) return std::nullopt;
-  c.violation = std::max(c.violation, 0.0);
+  if (!detail::certificate_stands(p, c, settings, evidence)) return std::nullopt;
   return c;
 }
 
@@ -1850,24 +1747,13 @@ Result solve_with_equality_presolve(const Problem& problem, const Settings& sett
   return r;
 }
 
-}  // namespace
-
-Result solve(const Problem& problem, const Settings& settings) {
-  try {
-    settings.validate();
-    problem.validate();
-  } catch (const InvalidInput& e) {
-    Result r;
-    r.status = Status::kInvalidInput;
-    r.info.message = e.what();
-    return r;
-  }
-  if (settings.threads > 0) openblas_set_num_threads(settings.threads);
+/// The solve on validated input; the Farkas SDPs when the iteration neither converged nor
+/// found a ray.
+Result solve_with_limits(const Problem& problem, const Settings& settings) {
   const auto t0 = Clock::now();
   Result r = solve_with_equality_presolve(problem, settings);
-  const bool failed = r.status == Status::kNumericalProblems ||
-                      (r.status == Status::kMaxIterations &&
-                       r.info.message.find("time limit") == std::string::npos);
+  const bool failed =
+      r.status == Status::kNumericalProblems || r.status == Status::kMaxIterations;
   if (!failed) return r;
   // The iteration neither converged nor found a ray: look for a ray by solving the Farkas
   // systems as SDPs of their own (only the side whose residual did not vanish).
@@ -1876,10 +1762,19 @@ Result solve(const Problem& problem, const Settings& settings) {
   if (std::isfinite(settings.time_limit_seconds)) {
     aux.time_limit_seconds = std::max(1e-3, settings.time_limit_seconds - seconds_since(t0));
   }
+  // The iterate the main iteration ended at is the evidence a ray must not contradict.
+  const Solution& last = r.last_iterate;
+  const bool have_primal = last.X.blocks.size() == problem.blocks.size();
+  const bool have_dual = have_primal && last.y.size() == problem.num_constraints() &&
+                         last.Z.blocks.size() == problem.blocks.size();
+  const detail::RayEvidence evidence{have_primal ? &last.X : nullptr,
+                                     have_dual ? &last.y : nullptr, have_dual ? &last.Z : nullptr};
   std::optional<Certificate> cert;
-  if (!(r.info.dual_infeasibility <= settings.tol_feas_rel)) cert = dual_ray(problem, aux);
+  if (!(r.info.dual_infeasibility <= settings.tol_feas_rel)) {
+    cert = dual_ray(problem, aux, evidence);
+  }
   if (!cert && !(r.info.primal_infeasibility <= settings.tol_feas_rel)) {
-    cert = primal_ray(problem, aux);
+    cert = primal_ray(problem, aux, evidence);
   }
   if (cert) {
     const bool primal = cert->kind == Certificate::Kind::kPrimalInfeasible;
@@ -1893,6 +1788,32 @@ Result solve(const Problem& problem, const Settings& settings) {
   }
   r.info.solve_seconds = seconds_since(t0);
   return r;
+}
+
+}  // namespace
+
+Result solve(const Problem& problem, const Settings& settings) {
+  try {
+    settings.validate();
+    problem.validate();
+  } catch (const InvalidInput& e) {
+    Result r;
+    r.status = Status::kInvalidInput;
+    r.info.message = e.what();
+    return r;
+  }
+  if (settings.threads > 0) openblas_set_num_threads(settings.threads);
+  try {
+    return solve_with_limits(problem, settings);
+  } catch (const std::bad_alloc&) {
+    Result r;
+    r.status = Status::kOutOfMemory;
+    r.info.message = fmt::format(
+        "out of memory: an allocation failed during the solve (m = {}, {} blocks, total order "
+        "{}); a smaller problem or more memory is needed",
+        problem.num_constraints(), problem.blocks.size(), problem.total_dimension());
+    return r;
+  }
 }
 
 }  // namespace delaylmi::sdp

@@ -23,6 +23,7 @@ struct Spec {
 struct Planted {
   sdp::Problem problem;
   double optimal_value = 0;  // <C, X*> = bᵀy*
+  std::vector<MatrixXd> X_star;  // per block, full storage (diagonal blocks: a diagonal matrix)
 };
 
 inline std::vector<sdp::BlockSpec> block_specs(const Spec& s) {
@@ -117,6 +118,7 @@ inline Planted planted_optimum(const Spec& spec, std::uint64_t seed) {
   }
   p.C.canonicalize(sdp::SparseSymMatrix::Duplicates::kSum, "C");
   out.optimal_value = p.b.dot(y);
+  out.X_star = Xs;
   return out;
 }
 

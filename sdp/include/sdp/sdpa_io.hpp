@@ -43,7 +43,13 @@ struct SdpaReport {
   double relative_complementarity = 0;  // <X, Z> / (1 + |pobj| + |dobj|) (the same in both)
   double primal_infeasibility = 0; // of SDPA-P = internal dual infeasibility
   double dual_infeasibility = 0;   // of SDPA-D = internal primal infeasibility
+  std::string message;             // Info::message with primal and dual named as SDPA does
 };
 [[nodiscard]] SdpaReport to_sdpa_convention(const Result& result);
+
+/// A message of the solver restated in SDPA's naming: the words primal and dual (any case,
+/// as whole words or word prefixes such as "primal_infeasible") and the labels (P) and (D)
+/// swapped. Formulas (bᵀy, <C,X>, A*(y)) keep the internal notation of problem.hpp.
+[[nodiscard]] std::string swap_primal_dual_names(std::string_view message);
 
 }  // namespace delaylmi::sdp

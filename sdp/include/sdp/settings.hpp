@@ -20,13 +20,19 @@ enum class Direction {
          // eigendecomposition and a few more products per block and iteration
 };
 
-/// Solver settings. Every tolerance is relative and defined in result.hpp (Info).
+/// Solver settings. Every tolerance is relative and defined in result.hpp (Info); each must
+/// lie in (0, 1e-2].
 struct Settings {
   double tol_gap_rel = 1e-8;   // |pobj − dobj| / (1 + |pobj| + |dobj|)
   double tol_feas_rel = 1e-8;  // ‖A(X) − b‖₂ / (1 + ‖b‖₂) and ‖C − A*(y) − Z‖_F / (1 + ‖C‖_F)
   double tol_infeas = 1e-8;    // certificate violation accepted for an infeasibility verdict
   int max_iterations = 100;
+  /// > 0; a run stopped by it ends Status::kTimeLimit.
   double time_limit_seconds = std::numeric_limits<double>::infinity();
+  /// Bytes the solve may use (sdp/src/memory_estimate.hpp estimates them before allocating;
+  /// over it the solve ends Status::kOutOfMemory at once). 0: the memory the machine has
+  /// available now (Linux: MemAvailable of /proc/meminfo); infinity: no limit.
+  double max_memory_bytes = 0;
   double max_step_fraction = 0.95;  // fraction of the step to the boundary of the cone
   SchurSolverKind schur_solver = SchurSolverKind::kAuto;
   /// Threads of the BLAS under Eigen and CHOLMOD (OpenBLAS). 1 gives bitwise-reproducible
