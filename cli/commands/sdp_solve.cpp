@@ -1,6 +1,10 @@
 // `delaylmi sdp solve FILE.dat-s`: solve an SDPA sparse file with the in-house solver.
+#include <cmath>
 #include <fstream>
+#include <limits>
 #include <memory>
+#include <new>
+#include <optional>
 #include <string>
 
 #include <fmt/core.h>
@@ -19,7 +23,8 @@ struct SolveOptions {
   std::string file;
   double tol = 1e-8;
   int max_iter = 100;
-  double time_limit = 0;
+  double time_limit = std::numeric_limits<double>::infinity();
+  std::string max_memory;  // bytes, with an optional suffix K, M, G, T (powers of 1000)
   std::string json;
   std::string schur = "auto";
   std::string direction = "hkm";
@@ -28,20 +33,82 @@ struct SolveOptions {
   bool quiet = false;
 };
 
+/// "8G", "500M", "1e10": bytes (suffixes K, M, G, T are powers of 1000, an optional B
+/// follows), or nullopt with the text not understood.
+std::optional<double> parse_bytes(const std::string& text) {
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+  std::string suffix = text.substr(used);
+  if (!suffix.empty() && (suffix.back() == 'B' || suffix.back() == 'b')) suffix.pop_back();
+  double unit = 1;
+  if (suffix == "K" || suffix == "k") {
+    unit = 1e3;
+  } else if (suffix == "M") {
+    unit = 1e6;
+  } else if (suffix == "G") {
+    unit = 1e9;
+  } else if (suffix == "T") {
+    unit = 1e12;
+  } else if (!suffix.empty()) {
+    return std::nullopt;
+  }
+  if (!(std::isfinite(v) && v > 0)) return std::nullopt;
+  return v * unit;
+}
+
+/// A number in (lo, hi] (lo_open) or [lo, hi], with the bounds printed as a person reads them.
+CLI::Validator number_in(double lo, double hi, bool lo_open, const std::string& hint) {
+  return CLI::Validator(
+      [lo, hi, lo_open, hint](std::string& text) -> std::string {
+        double v = 0;
+        std::size_t used = 0;
+        try {
+          v = std::stod(text, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used == 0 || used != text.size()) return fmt::format("'{}' is not a number", text);
+        const bool ok = (lo_open ? v > lo : v >= lo) && v <= hi;  // NaN fails
+        if (ok) return {};
+        return fmt::format("{} is outside {}{:g}, {:g}] ({})", text, lo_open ? "(" : "[", lo, hi,
+                           hint);
+      },
+      fmt::format("NUMBER in {}{:g}, {:g}]", lo_open ? "(" : "[", lo, hi));
+}
+
 int run_solve(const SolveOptions& o) {
   sdp::Problem problem;
   try {
     problem = sdp::read_sdpa(o.file);
+  } catch (const std::bad_alloc&) {
+    fmt::print(stderr, "error: {}: out of memory while reading the file\n", o.file);
+    return kExitInvalidInput;
   } catch (const std::exception& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return kExitInvalidInput;
   }
   sdp::Settings settings;
+  if (!o.max_memory.empty()) {
+    const std::optional<double> bytes = parse_bytes(o.max_memory);
+    if (!bytes) {
+      fmt::print(stderr,
+                 "error: --max-memory {}: expected a positive number of bytes, with an optional "
+                 "suffix K, M, G or T (powers of 1000), e.g. 8G\n",
+                 o.max_memory);
+      return kExitInvalidInput;
+    }
+    settings.max_memory_bytes = *bytes;
+  }
   settings.tol_gap_rel = o.tol;
   settings.tol_feas_rel = o.tol;
   settings.tol_infeas = o.tol;
   settings.max_iterations = o.max_iter;
-  if (o.time_limit > 0) settings.time_limit_seconds = o.time_limit;
+  settings.time_limit_seconds = o.time_limit;
   settings.threads = blas_threads_for(o.threads);
   settings.schur_solver = o.schur == "dense"     ? sdp::SchurSolverKind::kDense
                           : o.schur == "cholmod" ? sdp::SchurSolverKind::kCholmod
@@ -63,11 +130,14 @@ int run_solve(const SolveOptions& o) {
   }
   const sdp::Result result = sdp::solve(problem, settings);
   const sdp::SdpaReport rep = sdp::to_sdpa_convention(result);
-  if (!o.quiet) {
+  // Refused before any work: the status and the reason (on stderr, below) are all there is.
+  const bool refused =
+      result.status == sdp::Status::kInvalidInput || result.status == sdp::Status::kOutOfMemory;
+  if (!o.quiet && refused) fmt::print("status: {}\n", rep.status);
+  if (!o.quiet && !refused) {
     fmt::print("status: {}\n", rep.status);
-    // The library's message uses its own form (P) min <C,X>, (D) max bᵀy: its "primal" is
-    // SDPA-D and its "dual" SDPA-P, the reverse of the status line above.
-    fmt::print("solver (its primal = SDPA-D, its dual = SDPA-P): {}\n", result.info.message);
+    // rep.message names primal and dual as the file does (SDPA-P, SDPA-D), like the status.
+    fmt::print("solver: {}\n", rep.message);
     fmt::print("primal objective (SDPA-P, c'x): {:.12e}\n", rep.primal_objective);
     fmt::print("dual objective (SDPA-D, <F0,Y>): {:.12e}\n", rep.dual_objective);
     fmt::print("relative gap {:.3e}, complementarity <X,Z> {:.3e}, primal infeasibility {:.3e}, "
@@ -113,7 +183,7 @@ int run_solve(const SolveOptions& o) {
         {"schur_shifts", result.info.schur_shifts},
         {"extended_iterations", result.info.extended_iterations},
         {"extended_work", result.info.extended_work},
-        {"message", result.info.message},
+        {"message", rep.message},
         {"dimacs", {d.err1, d.err2, d.err3, d.err4, d.err5, d.err6}},
         {"convention", "SDPA: primal = min c'x s.t. sum x_i F_i - F_0 >= 0"},
     };
@@ -126,16 +196,15 @@ int run_solve(const SolveOptions& o) {
     case sdp::Status::kDualInfeasible:
       return kExitOk;
     case sdp::Status::kInvalidInput:
-      fmt::print(stderr, "error: {}\n", result.info.message);
+    case sdp::Status::kOutOfMemory:
+      fmt::print(stderr, "error: {}: {}\n", o.file, rep.message);
       return kExitInvalidInput;
     default:
       // Without the summary (--quiet) the failure is still named, on stderr (stdout may be
       // carrying --json -).
       if (o.quiet) {
-        fmt::print(stderr,
-                   "error: {}: not solved ({}); solver (its primal = SDPA-D, its dual = "
-                   "SDPA-P): {}\n",
-                   o.file, rep.status, result.info.message);
+        fmt::print(stderr, "error: {}: not solved ({}); solver: {}\n", o.file, rep.status,
+                   rep.message);
       }
       return kExitFailure;
   }
@@ -150,9 +219,16 @@ void register_sdp(CLI::App& app) {
   auto o = std::make_shared<SolveOptions>();
   solve->add_option("file", o->file, "SDPA sparse file")->required();
   solve->add_option("--tol", o->tol, "Relative gap and infeasibility tolerance")
-      ->check(CLI::PositiveNumber);
+      ->check(number_in(0, 1e-2, true, "a relative tolerance; 1e-8 works well"));
   solve->add_option("--max-iter", o->max_iter, "Iteration limit")->check(CLI::PositiveNumber);
-  solve->add_option("--time-limit", o->time_limit, "Wall-clock limit in seconds");
+  solve->add_option("--time-limit", o->time_limit,
+                    "Wall-clock limit in seconds (> 0); a run stopped by it ends time_limit")
+      ->check(number_in(0, std::numeric_limits<double>::infinity(), true,
+                        "seconds > 0; leave the option out for no limit"));
+  solve->add_option("--max-memory", o->max_memory,
+                    "Memory the solve may use, e.g. 8G (K, M, G, T: powers of 1000); default: "
+                    "what the machine has available. Larger estimates are refused before "
+                    "allocating (exit 2)");
   add_json_option(solve, o->json, "the result");
   solve->add_option("--schur", o->schur, "Schur backend: auto, dense, cholmod")
       ->check(CLI::IsMember({"auto", "dense", "cholmod"}));
@@ -167,12 +243,19 @@ void register_sdp(CLI::App& app) {
                     "Largest estimated operation count per iteration of the double-double "
                     "Newton system (NT direction) the end game may switch to when it stalls "
                     "(0: never)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(number_in(0, std::numeric_limits<double>::infinity(), false,
+                        "an operation count; 0 disables the end game"))
       ->capture_default_str();
   solve->add_flag("--quiet", o->quiet,
                   "No iteration log and no summary: nothing but errors (and --json -)");
   solve->callback([o] {
-    const int code = run_solve(*o);
+    int code = 0;
+    try {
+      code = run_solve(*o);
+    } catch (const std::bad_alloc&) {
+      fmt::print(stderr, "error: {}: out of memory (an allocation failed)\n", o->file);
+      code = kExitInvalidInput;
+    }
     if (code != 0) throw CLI::RuntimeError(code);
   });
 }

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -13,7 +14,16 @@
 namespace delaylmi::sdp::detail {
 namespace {
 
-constexpr double kGB = 1e9;
+/// "1.8 TB", "24 GB", "960 bytes": three significant digits, powers of 1000.
+std::string readable_bytes(double bytes) {
+  constexpr std::array<const char*, 5> kUnits{"bytes", "kB", "MB", "GB", "TB"};
+  std::size_t u = 0;
+  while (u + 1 < kUnits.size() && bytes >= 1000) {
+    bytes /= 1000;
+    ++u;
+  }
+  return fmt::format("{:.3g} {}", bytes, kUnits[u]);
+}
 
 }  // namespace
 
@@ -61,11 +71,12 @@ std::optional<std::string> refuse_memory(const Problem& p, double schur_density,
   }
   if (e.total() <= limit) return std::nullopt;
   return fmt::format(
-      "out of memory: the solve needs an estimated {:.3g} GB ({:.3g} GB for {} blocks, the "
-      "largest of order {}, each kept as ≈ {:g} dense matrices; {:.3g} GB for the Schur matrix "
-      "of m = {} constraints), over {} of {:.3g} GB; nothing was allocated",
-      e.total() / kGB, e.block_bytes / kGB, p.blocks.size(), e.largest_block,
-      kBlockSizedMatrices, e.schur_bytes / kGB, p.num_constraints(), what, limit / kGB);
+      "out of memory: the solve needs an estimated {} ({} for {} block(s), the largest of order "
+      "{}, each kept as ≈ {:g} dense matrices; {} for the Schur matrix of m = {} constraints), "
+      "over {} of {}; nothing was allocated",
+      readable_bytes(e.total()), readable_bytes(e.block_bytes), p.blocks.size(),
+      e.largest_block, kBlockSizedMatrices, readable_bytes(e.schur_bytes), p.num_constraints(),
+      what, readable_bytes(limit));
 }
 
 }  // namespace delaylmi::sdp::detail

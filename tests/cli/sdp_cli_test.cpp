@@ -165,4 +165,78 @@ TEST_F(SdpQuietCliTest, QuietNamesOnlyAFailure) {
   EXPECT_NE(read(dir_ / "stderr").find("max_iterations"), std::string::npos);
 }
 
+fs::path reliability(const std::string& name) {
+  return fs::path(DELAYLMI_TEST_DATA_DIR) / "reliability" / name;
+}
+
+class SdpReliabilityCliTest : public delaylmi::test::CliTest {};
+
+// Issue 29, item 1: nearly dependent rows (Gram pivot 1e-14) answered dual_infeasible with
+// exit 0; the optimum is −1 − 0.5/1e-7, at --tol 1e-8 and 1e-6 alike.
+TEST_F(SdpReliabilityCliTest, NearlyDependentRowsAreSolved) {
+  for (const char* tol : {"1e-8", "1e-6"}) {
+    ASSERT_EQ(run("sdp solve '" + reliability("near_dependent_1e-7.dat-s").string() +
+                  "' --quiet --json - --tol " + tol),
+              0)
+        << read(dir_ / "stderr");
+    const auto j = nlohmann::json::parse(read(dir_ / "stdout"));
+    EXPECT_EQ(j["status"], "optimal") << j["message"];
+    EXPECT_NEAR(j["primal_objective"].get<double>(), -5000001.0, 5000001.0 * 1e-5);
+  }
+}
+
+// Item 2: tolerances outside (0, 1e-2] and time limits ≤ 0 or NaN exit 2 with the bounds
+// printed readably (CLI11's ranges printed 309 digits); --tol 0.9 used to give
+// primal_infeasible at iteration 0.
+TEST_F(SdpReliabilityCliTest, SettingsOutOfRangeExitWithTwo) {
+  const std::string file = "'" + reliability("tiny_feasible_opt2.dat-s").string() + "'";
+  for (const char* bad : {"--tol 0.9", "--tol 10", "--tol 0", "--time-limit 0",
+                          "--time-limit -1", "--time-limit nan", "--extended-max-work -1",
+                          "--max-memory 12X"}) {
+    EXPECT_EQ(run("sdp solve " + file + " " + bad), 2) << bad;
+    const std::string err = read(dir_ / "stderr");
+    EXPECT_LT(err.size(), 300u) << bad << ": " << err;
+  }
+  EXPECT_EQ(run("sdp solve " + file + " --tol 0.9"), 2);
+  EXPECT_NE(read(dir_ / "stderr").find("(0, 0.01]"), std::string::npos) << read(dir_ / "stderr");
+  EXPECT_EQ(run("sdp solve " + file + " --tol 1e-2 --time-limit 100"), 0);
+}
+
+// Item 2: a run stopped by the time limit ends time_limit (exit 1), not max_iterations.
+TEST_F(SdpReliabilityCliTest, TimeLimitIsItsOwnStatus) {
+  EXPECT_EQ(run("sdp solve '" + reliability("stall_sparse_050.dat-s").string() +
+                "' --quiet --json - --time-limit 1e-9"),
+            1);
+  EXPECT_EQ(nlohmann::json::parse(read(dir_ / "stdout"))["status"], "time_limit");
+  EXPECT_NE(read(dir_ / "stderr").find("time_limit"), std::string::npos);
+}
+
+// Item 3: three dense blocks of order 50000 are refused at once (they used to allocate until
+// the OOM killer struck, 87 s later), and so is a small problem over --max-memory.
+TEST_F(SdpReliabilityCliTest, MemoryBeyondTheLimitIsRefused) {
+  EXPECT_EQ(run("sdp solve '" + reliability("oom_3_dense_blocks_50000.dat-s").string() +
+                "' --quiet --json -"),
+            2);
+  EXPECT_EQ(nlohmann::json::parse(read(dir_ / "stdout"))["status"], "out_of_memory");
+  const std::string err = read(dir_ / "stderr");
+  EXPECT_NE(err.find("out of memory"), std::string::npos) << err;
+  EXPECT_NE(err.find("50000"), std::string::npos) << err;
+  const std::string tiny = "'" + reliability("tiny_feasible_opt2.dat-s").string() + "'";
+  EXPECT_EQ(run("sdp solve " + tiny + " --max-memory 1K"), 2);
+  EXPECT_NE(read(dir_ / "stderr").find("--max-memory"), std::string::npos);
+  EXPECT_EQ(run("sdp solve " + tiny + " --max-memory 1G"), 0);
+}
+
+// Item 4: the JSON message names primal and dual as the status does (the file's convention).
+TEST_F(SdpReliabilityCliTest, MessageUsesTheFilesConvention) {
+  ASSERT_EQ(run("sdp solve '" + data("infd1.dat-s").string() + "' --quiet --json -"), 0);
+  auto j = nlohmann::json::parse(read(dir_ / "stdout"));
+  EXPECT_EQ(j["status"], "dual_infeasible");
+  EXPECT_EQ(j["message"].get<std::string>().rfind("dual infeasible", 0), 0u) << j["message"];
+  ASSERT_EQ(run("sdp solve '" + data("infp1.dat-s").string() + "' --quiet --json -"), 0);
+  j = nlohmann::json::parse(read(dir_ / "stdout"));
+  EXPECT_EQ(j["status"], "primal_infeasible");
+  EXPECT_EQ(j["message"].get<std::string>().rfind("primal infeasible", 0), 0u) << j["message"];
+}
+
 }  // namespace
