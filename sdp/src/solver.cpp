@@ -63,8 +63,13 @@ constexpr int kStuckIterations = 4;
 // Iterations without progress near the optimum (best measure below kExtendedMeasure) after
 // which the Newton system is solved in double-double (Settings::extended_max_work); one is
 // enough when that iteration shows the residual stall (long steps, gap not following μ: run()).
+// 1e5, not 1e3: tests/data/reliability/stall_sparse_050.dat-s stalls at a relative gap of
+// 2e-4 while its primal residual grows from 1e-13 to 50 (measure 2e4 at --tol 1e-8: it ended
+// numerical_problems there, and was solved at --tol 1e-6, where the measure was 1e2); from
+// the best iterate the end game solves it in 44 iterations (csdp: 25). Of the SDPLIB subset
+// only hinf12 (numerical_problems either way) takes a different path.
 constexpr int kExtendedAfter = 3;
-constexpr double kExtendedMeasure = 1e3;
+constexpr double kExtendedMeasure = 1e5;
 constexpr double kShortStep = 0.1;
 // A candidate Farkas ray X/(−<C,X>) is projected onto A(X) = 0 when its violation is within
 // this factor of tol_infeas (dual_infeasibility_certificate).

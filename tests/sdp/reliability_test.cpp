@@ -218,4 +218,14 @@ TEST(ReliabilityTest, MessagesAreRestatedInTheFilesConvention) {
   EXPECT_EQ(sdp::swap_primal_dual_names("primal_infeasible"), "dual_infeasible");
 }
 
+// Item 6: a sparse feasible problem on which the method stalled at a relative gap of 2e-4
+// (numerical_problems at the default tolerance, optimal at 1e-6); csdp's optimum −38.398820.
+TEST(ReliabilityTest, SparseStallIsSolvedByTheEndGame) {
+  const sdp::Problem p = sdp::read_sdpa(data("stall_sparse_050.dat-s"));
+  const sdp::Result r = sdp::solve(p);
+  ASSERT_EQ(r.status, Status::kOptimal) << r.info.message;
+  EXPECT_NEAR(sdp::to_sdpa_convention(r).primal_objective, -38.398820, 1e-5);
+  EXPECT_GT(r.info.extended_iterations, 0);
+}
+
 }  // namespace
