@@ -110,12 +110,10 @@ DependentRows find_dependent_constraints(const Problem& p, SchurAssembler& assem
     for (Index a = 0; a < nz; ++a) {
       if (!(d[a] > kDependencyTol)) is_dep[static_cast<std::size_t>(order[static_cast<std::size_t>(a)])] = true;
     }
-    std::vector<Index> kept_local;
     for (Index a = 0; a < nz; ++a) {
       if (is_dep[static_cast<std::size_t>(a)]) {
         dependent.push_back(nonzero[static_cast<std::size_t>(a)]);
       } else {
-        kept_local.push_back(a);
         out.keep.push_back(nonzero[static_cast<std::size_t>(a)]);
       }
     }

@@ -25,6 +25,9 @@ std::string readable_bytes(double bytes) {
   return fmt::format("{:.3g} {}", bytes, kUnits[u]);
 }
 
+// Below this estimate a solve is not checked against the machine's available memory.
+constexpr double kAlwaysFits = 64e6;
+
 }  // namespace
 
 MemoryEstimate estimate_memory(const Problem& p, double schur_density) {
@@ -64,6 +67,8 @@ std::optional<std::string> refuse_memory(const Problem& p, double schur_density,
   double limit = settings.max_memory_bytes;
   std::string what = "the limit Settings::max_memory_bytes (--max-memory)";
   if (!(limit > 0)) {
+    // Small solves do not read /proc/meminfo (the lmi layer runs thousands of them).
+    if (e.total() < kAlwaysFits) return std::nullopt;
     const std::optional<double> available = available_memory_bytes();
     if (!available) return std::nullopt;
     limit = *available;

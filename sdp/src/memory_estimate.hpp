@@ -34,7 +34,7 @@ struct MemoryEstimate {
 [[nodiscard]] std::optional<double> available_memory_bytes();
 
 /// nullopt when the estimate fits the limit (Settings::max_memory_bytes; 0: what is
-/// available); otherwise the message of the refusal: what is needed, for what, and the limit.
+/// available, consulted only for estimates above 64 MB); otherwise the message of the refusal: what is needed, for what, and the limit.
 [[nodiscard]] std::optional<std::string> refuse_memory(const Problem& p, double schur_density,
                                                        const Settings& settings);
 
