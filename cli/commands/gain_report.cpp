@@ -89,7 +89,11 @@ json gain_json(const GainReport& g) {
   return j;
 }
 
-void print_gain(const GainReport& g, double target_ms) {
+std::optional<double> ms_target(const problems::flexarm::ReceptanceProblem& p) {
+  return p.ms_given ? std::optional<double>(p.design.target_ms) : std::nullopt;
+}
+
+void print_gain(const GainReport& g, std::optional<double> target_ms) {
   const auto& r = g.robustness;
   fmt::print("{}: k = {}\n", g.label, show_vector(g.k));
   fmt::print("  assigned-pole residual max |1 - a(p)k| = {:.2e}\n", g.max_assigned_residual);
@@ -98,12 +102,12 @@ void print_gain(const GainReport& g, double target_ms) {
         return a.re_L < b.re_L;
       });
   fmt::print(
-      "  Ms = {:.5f} at {:.3f} rad/s (target {}), {} real-axis crossings, leftmost Re L = {:.4f} "
+      "  Ms = {:.5f} at {:.3f} rad/s ({}), {} real-axis crossings, leftmost Re L = {:.4f} "
       "at {:.3f} rad/s "
       "(limit {:.4f}: {}), Nyquist winding {}{}\n",
       r.ms,
       r.omega_at_ms,
-      target_ms,
+      target_ms ? fmt::format("target {}", *target_ms) : std::string("no Ms target given"),
       r.crossings.size(),
       left->re_L,
       left->omega,

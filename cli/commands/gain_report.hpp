@@ -44,6 +44,11 @@ GainReport analyse(const std::string& label,
 
 nlohmann::json gain_json(const GainReport& g);
 
-void print_gain(const GainReport& g, double target_ms);
+/// Prints the report; `target_ms` is the file's design.Ms (nullopt: not given, and the crossing
+/// limit shown is that of the default target).
+void print_gain(const GainReport& g, std::optional<double> target_ms);
+
+/// The file's design.Ms, if it gives one.
+std::optional<double> ms_target(const problems::flexarm::ReceptanceProblem& p);
 
 }  // namespace delaylmi::cli

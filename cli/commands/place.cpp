@@ -9,6 +9,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <new>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -94,6 +95,21 @@ int run(const std::string& file, const std::string& json_path, const Overrides& 
             fmt::format("--orders {}: expected auto or N1,N2 (integers 0..8)", ov.orders));
     }
   }
+  const bool use_ms = ov.ms_constraint || ps.ms_constraint;
+  if (use_ms && !p.ms_given) {
+    throw rc::InvalidInput(fmt::format(
+        "{}: design.Ms: missing: the Ms constraint ({}) needs the target (e.g. Ms = 1.75)",
+        file,
+        ov.ms_constraint ? "--ms-constraint" : "placement.ms_constraint = true"));
+  }
+  if (ov.delay_scale && !(p.delays.max() > 0)) {
+    throw rc::InvalidInput(fmt::format(
+        "{}: feedback.tau_f = {} s and tau_g = {} s: the certified delay-scale interval (on by "
+        "default) needs a positive delay; give --no-delay-scale to design without it",
+        file,
+        p.delays.tau_f,
+        p.delays.tau_g));
+  }
   const rc::Receptance rec(*p.plant);
   const rc::Assignment a = rc::assign(rec, p.delays, p.poles);
   if (a.V.cols() == 0) {
@@ -103,7 +119,6 @@ int run(const std::string& file, const std::string& json_path, const Overrides& 
         a.system.poles.size(),
         a.k0.size()));
   }
-  const bool use_ms = ov.ms_constraint || ps.ms_constraint;
   const rc::LoopGainGrid report(rec, p.delays, p.report_grid);
   if (use_ms) {
     const rc::LoopGainGrid grid(rec, p.delays, rc::FrequencyGrid{});
@@ -130,7 +145,7 @@ int run(const std::string& file, const std::string& json_path, const Overrides& 
                lmi::to_string(o.analysis.solve.backend));
   }
   const GainReport g0 = analyse("k0", a.k0, rec, p.delays, a, report, p);
-  if (print) print_gain(g0, p.design.target_ms);
+  if (print) print_gain(g0, ms_target(p));
 
   const pl::SynthesisReport s = pl::synthesise(model, a.k0, a.V, o);
   const GainReport gk = analyse("k (LMI)", s.k, rec, p.delays, a, report, p);
@@ -176,7 +191,7 @@ int run(const std::string& file, const std::string& json_path, const Overrides& 
                s.iterations,
                s.sdps,
                s.seconds);
-    print_gain(gk, p.design.target_ms);
+    print_gain(gk, ms_target(p));
     fmt::print("  kr = {}; |G k - y| = {:.2e}\n", show_vector(s.kr), gk_residual);
     fmt::print("  certificate at alpha = {:.4f} 1/s, orders {}: {} (margin mu = {}, lambda_max(Phi) "
                "= {:.3e}, lambda_min(Ppos) = {:.3e})\n",
@@ -249,7 +264,7 @@ int run(const std::string& file, const std::string& json_path, const Overrides& 
     const pl::DecayRateReport d = pl::max_certified_decay_rate(model, k, ao);
     if (print) {
       fmt::print("\n");
-      print_gain(g, p.design.target_ms);
+      print_gain(g, ms_target(p));
       fmt::print("  certified alpha at orders {}: {}\n",
                  show_orders(s.orders),
                  d.alpha ? fmt::format("{:.4f} 1/s", *d.alpha) : std::string("none"));
@@ -321,7 +336,7 @@ int run(const std::string& file, const std::string& json_path, const Overrides& 
            {"abscissa", std::isfinite(abscissa) ? json(abscissa) : json(nullptr)},
            {"stable", gk.stable()},
            {"Ms", gk.robustness.ms},
-           {"Ms_target", p.design.target_ms},
+           {"Ms_target", p.ms_given ? json(p.design.target_ms) : json(nullptr)},
            {"Ms_constraint", use_ms},
            {"winding", gk.robustness.winding},
            {"assigned_residual", gk_residual},
@@ -370,6 +385,9 @@ void register_place(CLI::App& app) {
     } catch (const std::invalid_argument& e) {
       fmt::print(stderr, "error: {}\n", e.what());
       throw CLI::RuntimeError(kExitInvalidInput);
+    } catch (const std::bad_alloc&) {
+      fmt::print(stderr, "error: place {}: out of memory\n", opts->file);
+      throw CLI::RuntimeError(kExitFailure);
     }
     if (code != kExitOk) throw CLI::RuntimeError(code);
   });

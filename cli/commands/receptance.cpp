@@ -10,6 +10,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <new>
 #include <optional>
 #include <string>
 #include <vector>
@@ -26,6 +27,7 @@
 #include "commands/commands.hpp"
 #include "commands/json_file.hpp"
 #include "commands/gain_report.hpp"
+#include "commands/plot.hpp"
 #include "problems/flexarm/receptance_problem.hpp"
 
 namespace delaylmi::cli {
@@ -35,64 +37,70 @@ namespace rc = analysis::receptance;
 using cd = std::complex<double>;
 using nlohmann::json;
 
-// gnuplot (a well-kept plotting program) writes SVG: Nyquist curves with the Ms circle, and the
-// root map of k0 vs the designed k.
+// gnuplot (a well-kept plotting program) writes SVG into `dir`: Nyquist curves with the Ms
+// circle, and the root map of k0 vs the designed k. The data are temporary unless `plot_data`.
 std::string write_plots(const std::filesystem::path& dir,
                         const rc::Receptance& rec,
                         const rc::Delays& delays,
                         const std::vector<GainReport>& gains,
-                        double target_ms) {
+                        std::optional<double> target_ms,
+                        const std::string& plot_data) {
   std::filesystem::create_directories(dir);
+  std::vector<PlotData> data;
   for (std::size_t i = 0; i < gains.size(); ++i) {
-    std::ofstream nyq(dir / fmt::format("nyquist_{}.dat", i));
-    for (double w = 0; w <= 300; w += 0.02) {
-      const cd L = rc::loop_gain(rec, delays, gains[i].k, w);
-      nyq << L.real() << ' ' << L.imag() << '\n';
+    data.push_back({fmt::format("nyquist_{}.dat", i), [&, i](std::ostream& nyq) {
+                      for (double w = 0; w <= 300; w += 0.02) {
+                        const cd L = rc::loop_gain(rec, delays, gains[i].k, w);
+                        nyq << L.real() << ' ' << L.imag() << '\n';
+                      }
+                    }});
+    data.push_back({fmt::format("roots_{}.dat", i), [&, i](std::ostream& roots) {
+                      if (!gains[i].spectrum) return;
+                      for (const auto& r : gains[i].spectrum->roots)
+                        roots << r.s.real() << ' ' << r.s.imag() << '\n';
+                    }});
+  }
+  const auto script = [&](const std::filesystem::path& d) {
+    std::string gp = "set terminal svg size 800,700 dynamic\nset grid\nset size ratio -1\n";
+    gp += fmt::format("set output {}\n", gnuplot_path(dir / "nyquist.svg"));
+    gp += fmt::format(
+        "set title 'Nyquist curves of L(jw){}'\nset xrange [-2.5:1.5]\nset yrange [-2:2]\n",
+        target_ms ? fmt::format(" and the Ms = {} circle", *target_ms) : std::string());
+    gp += "set parametric\nset trange [0:2*pi]\nplot ";
+    gp += target_ms ? fmt::format(
+                          "-1 + cos(t)/{0}, sin(t)/{0} title 'Ms circle' lw 2 lc rgb 'red'", *target_ms)
+                    : std::string("-1 + 0*t, 0*t title '-1' with points pt 2");
+    for (std::size_t i = 0; i < gains.size(); ++i) {
+      gp += fmt::format(", {} using 1:2 with lines title '{}'",
+                        gnuplot_path(d / fmt::format("nyquist_{}.dat", i)),
+                        gains[i].label);
     }
-    std::ofstream roots(dir / fmt::format("roots_{}.dat", i));
-    if (gains[i].spectrum) {
-      for (const auto& r : gains[i].spectrum->roots)
-        roots << r.s.real() << ' ' << r.s.imag() << '\n';
+    gp += "\nunset parametric\nset size noratio\nset autoscale\n";
+    gp += fmt::format(
+        "set output {}\nset title 'Closed-loop roots (Re s > sigma)'\nset xlabel 'Re s'\nset "
+        "ylabel 'Im s'\nplot ",
+        gnuplot_path(dir / "roots.svg"));
+    for (std::size_t i = 0; i < gains.size(); ++i) {
+      gp += fmt::format("{}{} using 1:2 with points pt {} ps 1.5 title '{}'",
+                        i ? ", " : "",
+                        gnuplot_path(d / fmt::format("roots_{}.dat", i)),
+                        6 + static_cast<int>(i),
+                        gains[i].label);
     }
-  }
-  std::ofstream gp(dir / "plots.gp");
-  gp << "set terminal svg size 800,700 dynamic\nset grid\nset size ratio -1\n";
-  gp << fmt::format("set output '{}'\n", (dir / "nyquist.svg").string());
-  gp << fmt::format(
-      "set title 'Nyquist curves of L(jw) and the Ms = {} circle'\nset xrange [-2.5:1.5]\nset "
-      "yrange [-2:2]\n",
-      target_ms);
-  gp << "set parametric\nset trange [0:2*pi]\nplot ";
-  gp << fmt::format("-1 + cos(t)/{0}, sin(t)/{0} title 'Ms circle' lw 2 lc rgb 'red'", target_ms);
-  for (std::size_t i = 0; i < gains.size(); ++i) {
-    gp << fmt::format(", '{}' using 1:2 with lines title '{}'",
-                      (dir / fmt::format("nyquist_{}.dat", i)).string(),
-                      gains[i].label);
-  }
-  gp << "\nunset parametric\nset size noratio\nset autoscale\n";
-  gp << fmt::format(
-      "set output '{}'\nset title 'Closed-loop roots (Re s > sigma)'\nset xlabel 'Re s'\nset "
-      "ylabel 'Im s'\nplot ",
-      (dir / "roots.svg").string());
-  for (std::size_t i = 0; i < gains.size(); ++i) {
-    gp << fmt::format("{}'{}' using 1:2 with points pt {} ps 1.5 title '{}'",
-                      i ? ", " : "",
-                      (dir / fmt::format("roots_{}.dat", i)).string(),
-                      6 + static_cast<int>(i),
-                      gains[i].label);
-  }
-  gp << "\n";
-  gp.close();
-  const std::string cmd = fmt::format("gnuplot '{}' > /dev/null 2>&1", (dir / "plots.gp").string());
-  if (std::system(cmd.c_str()) != 0)
-    return "plots skipped: gnuplot failed or is not installed (data and script written)";
+    return gp + "\n";
+  };
+  const PlotResult r = run_gnuplot(data, script, plot_data);
+  const std::string kept =
+      r.data_dir.empty() ? std::string() : fmt::format(" (data and plot.gp in {})", r.data_dir.string());
+  if (r.outcome != PlotOutcome::kWritten) return fmt::format("plots skipped: {}{}", r.message, kept);
   return fmt::format(
-      "plots written: {}, {}", (dir / "nyquist.svg").string(), (dir / "roots.svg").string());
+      "plots written: {}, {}{}", (dir / "nyquist.svg").string(), (dir / "roots.svg").string(), kept);
 }
 
 int run(const std::string& file,
         const std::string& json_path,
         const std::string& plot_dir,
+        const std::string& plot_data,
         const std::string& optimizer_override,
         std::optional<std::uint64_t> seed,
         bool no_compare) {
@@ -108,8 +116,17 @@ int run(const std::string& file,
   if (no_compare) p.compare = false;
   const rc::Receptance rec = p.plant ? rc::Receptance(*p.plant) : rc::Receptance(*p.measured);
   const rc::Assignment a = rc::assign(rec, p.delays, p.poles);
+  if (a.V.cols() > 0 && !p.ms_given) {
+    throw rc::InvalidInput(fmt::format(
+        "{}: design.Ms: missing: {} assigned poles leave {} free gain parameters, and the robust "
+        "design that chooses them needs the Ms target (e.g. Ms = 1.75)",
+        file,
+        a.system.poles.size(),
+        a.V.cols()));
+  }
   const rc::LoopGainGrid report(rec, p.delays, p.report_grid);
   const bool print = json_path != "-";
+  const std::optional<double> target = ms_target(p);
 
   if (print) {
     fmt::print("problem: {}\n", p.name);
@@ -127,8 +144,9 @@ int run(const std::string& file,
     fmt::print("targets ({} poles): ", a.system.poles.size());
     for (std::size_t i = 0; i < a.system.poles.size(); ++i)
       fmt::print("{}{}", i ? ", " : "", show(a.system.poles[i]));
-    fmt::print(
-        "; Ms target {}; objective {}\n", p.design.target_ms, rc::to_string(p.design.objective));
+    fmt::print("; Ms target {}; objective {}\n",
+               target ? fmt::format("{}", *target) : std::string("none"),
+               rc::to_string(p.design.objective));
     fmt::print("G: {}x{}, rank {}, ||G k0 - y|| = {:.2e}; free parameters kr: {}\n\n",
                a.system.G.rows(),
                a.system.G.cols(),
@@ -137,7 +155,7 @@ int run(const std::string& file,
                a.V.cols());
   }
   std::vector<GainReport> gains{analyse("k0", a.k0, rec, p.delays, a, report, p)};
-  if (print) print_gain(gains[0], p.design.target_ms);
+  if (print) print_gain(gains[0], target);
 
   json out{{"name", p.name}, {"k0", to_json(a.k0)}, {"V", json::array()}};
   for (Eigen::Index j = 0; j < a.V.cols(); ++j) out["V"].push_back(to_json(a.V.col(j)));
@@ -206,7 +224,7 @@ int run(const std::string& file,
     }
     if (print) {
       fmt::print("\n");
-      print_gain(*chosen, p.design.target_ms);
+      print_gain(*chosen, target);
       fmt::print(
           "\noptimiser comparison (seed {}):\n  {:<6} {:>9}  {:<10} {:<8} {:>22}  {:>8}  {:>6}  "
           "{:>8}  {}\n",
@@ -238,14 +256,14 @@ int run(const std::string& file,
     GainReport g = analyse(fmt::format("check {}", i + 1), k, rec, p.delays, a, report, p);
     if (print) {
       fmt::print("\n");
-      print_gain(g, p.design.target_ms);
+      print_gain(g, target);
     }
     checks.push_back(gain_json(g));
     gains.push_back(std::move(g));
   }
   out["checks"] = checks;
   if (!plot_dir.empty()) {
-    const std::string note = write_plots(plot_dir, rec, p.delays, gains, p.design.target_ms);
+    const std::string note = write_plots(plot_dir, rec, p.delays, gains, target, plot_data);
     if (print) fmt::print("\n{}\n", note);
     out["plots"] = note;
   }
@@ -261,7 +279,7 @@ void register_receptance(CLI::App& app) {
       "Receptance-based robust partial pole placement with time delay (GA, Ipopt, NLopt) and the "
       "spectrum of the delayed closed loop");
   struct Options {
-    std::string file, json, plots, optimizer;
+    std::string file, json, plots, plot_data, optimizer;
     std::optional<std::uint64_t> seed;
     bool no_compare = false;
   };
@@ -271,17 +289,26 @@ void register_receptance(CLI::App& app) {
   add_json_option(cmd, opts->json, "the results");
   cmd->add_option(
       "--plots", opts->plots, "Write Nyquist and root-map SVGs (gnuplot) into this directory");
+  add_plot_data_option(cmd, opts->plot_data)->needs(cmd->get_option("--plots"));
   cmd->add_option("--optimizer", opts->optimizer, "Override design.optimizer: ga, ipopt or nlopt");
   cmd->add_option("--seed", opts->seed, "Override design.seed");
   cmd->add_flag("--no-compare", opts->no_compare, "Run only the chosen optimiser");
   cmd->callback([opts] {
     int code = kExitOk;
     try {
-      code =
-          run(opts->file, opts->json, opts->plots, opts->optimizer, opts->seed, opts->no_compare);
+      code = run(opts->file,
+                 opts->json,
+                 opts->plots,
+                 opts->plot_data,
+                 opts->optimizer,
+                 opts->seed,
+                 opts->no_compare);
     } catch (const std::invalid_argument& e) {
       fmt::print(stderr, "error: {}\n", e.what());
       throw CLI::RuntimeError(kExitInvalidInput);
+    } catch (const std::bad_alloc&) {
+      fmt::print(stderr, "error: receptance {}: out of memory\n", opts->file);
+      throw CLI::RuntimeError(kExitFailure);
     }
     if (code != kExitOk) throw CLI::RuntimeError(code);
   });

@@ -5,10 +5,15 @@
 //   [lqr]       Q = ..., R = ...                   (a matrix, or a number q meaning q·I)
 //   [observer]  poles = [[re, im], ...]  or  Q = ..., R = ...
 //   [simulate]  x0 = [...], t_final = 10.0, sample_time = 0.01   (for --plot)
+// Unknown keys and tables are errors (a misspelt [observer] would silently skip the design).
 #include <cmath>
 #include <complex>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
+#include <initializer_list>
+#include <limits>
+#include <new>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -31,6 +36,7 @@
 
 #include "commands/commands.hpp"
 #include "commands/json_file.hpp"
+#include "commands/plot.hpp"
 
 namespace delaylmi::cli {
 namespace {
@@ -48,6 +54,54 @@ std::string at(const std::string& file, const toml::node& n, std::string_view ke
   return fmt::format("{}:{}:{}: '{}'", file, n.source().begin.line, n.source().begin.column, key);
 }
 
+// Entries beyond this are no physical model: a product of two of them overflows (1e154² is
+// above the largest double, 1.8e308), so every analysis would end in inf or NaN.
+constexpr double kMaxEntry = 1e150;
+
+// A finite number of moderate magnitude, or an error naming the entry.
+double entry(const std::string& where, std::optional<double> v, const std::string& which) {
+  if (!v || !std::isfinite(*v)) throw ModelFileError(where + ": " + which + " is not a finite number");
+  if (!(std::abs(*v) <= kMaxEntry)) {
+    throw ModelFileError(fmt::format(
+        "{}: {} = {:g} is too large in magnitude (at most {:g}: products of such entries "
+        "overflow double precision); rescale the units of the model",
+        where,
+        which,
+        *v,
+        kMaxEntry));
+  }
+  return *v;
+}
+
+// The keys of a table (or the top level) that the format allows; any other is an error.
+void reject_unknown(const std::string& file,
+                    const toml::table& t,
+                    std::string_view table,
+                    std::initializer_list<std::string_view> known) {
+  for (const auto& [k, v] : t) {
+    bool ok = false;
+    for (const auto name : known) ok = ok || k.str() == name;
+    if (ok) continue;
+    std::string list;
+    for (const auto name : known) list += (list.empty() ? "" : ", ") + std::string(name);
+    throw ModelFileError(
+        table.empty()
+            ? fmt::format("{}:{}:{}: unknown key or table '{}' (expected {})",
+                          file, v.source().begin.line, v.source().begin.column, k.str(), list)
+            : fmt::format("{}:{}:{}: unknown key '{}' in [{}] (expected {})",
+                          file, v.source().begin.line, v.source().begin.column, k.str(), table,
+                          list));
+  }
+}
+
+// [name] as a table (nullptr if absent); an error if the key is not a table.
+const toml::table* table_of(const std::string& file, const toml::table& root, std::string_view name) {
+  const toml::node* n = root.get(name);
+  if (n == nullptr) return nullptr;
+  if (const toml::table* t = n->as_table()) return t;
+  throw ModelFileError(at(file, *n, name) + fmt::format(": expected a table [{}]", name));
+}
+
 // A matrix as an array of rows; `square_scalar` > 0 also accepts a number q as q·I of that size.
 Eigen::MatrixXd read_matrix(const std::string& file,
                             const toml::node& n,
@@ -55,8 +109,8 @@ Eigen::MatrixXd read_matrix(const std::string& file,
                             Eigen::Index square_scalar = 0) {
   if (square_scalar > 0) {
     if (const auto q = n.value<double>()) {
-      if (!std::isfinite(*q)) throw ModelFileError(at(file, n, key) + ": value is not finite");
-      return *q * Eigen::MatrixXd::Identity(square_scalar, square_scalar);
+      return entry(at(file, n, key), q, "the value") *
+             Eigen::MatrixXd::Identity(square_scalar, square_scalar);
     }
   }
   const toml::array* rows = n.as_array();
@@ -78,12 +132,8 @@ Eigen::MatrixXd read_matrix(const std::string& file,
           "{}: row {} has {} entries, row 1 has {}", at(file, n, key), i + 1, r->size(), M.cols()));
     }
     for (std::size_t j = 0; j < r->size(); ++j) {
-      const auto v = (*r)[j].value<double>();
-      if (!v || !std::isfinite(*v)) {
-        throw ModelFileError(fmt::format(
-            "{}: entry ({},{}) is not a finite number", at(file, n, key), i + 1, j + 1));
-      }
-      M(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = *v;
+      M(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
+          entry(at(file, n, key), (*r)[j].value<double>(), fmt::format("entry ({},{})", i + 1, j + 1));
     }
   }
   return M;
@@ -98,13 +148,13 @@ std::vector<Complex> read_poles(const std::string& file,
   std::vector<Complex> out;
   for (std::size_t i = 0; i < a->size(); ++i) {
     const toml::array* p = (*a)[i].as_array();
-    const auto re = p && p->size() == 2 ? (*p)[0].value<double>() : std::nullopt;
-    const auto im = p && p->size() == 2 ? (*p)[1].value<double>() : std::nullopt;
-    if (!re || !im || !std::isfinite(*re) || !std::isfinite(*im)) {
+    if (p == nullptr || p->size() != 2) {
       throw ModelFileError(fmt::format(
           "{}: entry {} is not a pair [re, im] of finite numbers", at(file, n, key), i + 1));
     }
-    out.emplace_back(*re, *im);
+    const double re = entry(at(file, n, key), (*p)[0].value<double>(), fmt::format("entry {} re", i + 1));
+    const double im = entry(at(file, n, key), (*p)[1].value<double>(), fmt::format("entry {} im", i + 1));
+    out.emplace_back(re, im);
   }
   return out;
 }
@@ -133,7 +183,41 @@ struct Model {
   double sample_time = 0.01;
 };
 
+// At most this many numbers (samples × (states + 1)) go into the plot of [simulate]: ≈ 150 MB
+// of text, and far more than a picture shows.
+constexpr double kMaxPlotValues = 1e7;
+
+// Samples of the initial-condition response: k = 0 … ceil(t_final / sample_time).
+double sample_count(double t_final, double sample_time) {
+  return std::ceil(t_final / sample_time) + 1;
+}
+
+void check_simulation_size(const std::string& file, const Model& m) {
+  const double n = static_cast<double>(m.sys.states());
+  const double samples = sample_count(m.t_final, m.sample_time);
+  if (samples * (n + 1) <= kMaxPlotValues) return;
+  const double max_samples = std::floor(kMaxPlotValues / (n + 1));
+  throw ModelFileError(fmt::format(
+      "{}: [simulate] t_final = {:g} s at sample_time = {:g} s gives {:.4g} samples of {} "
+      "states ({:.3g} numbers to plot); at most {:g} numbers ({:g} samples) are allowed: use "
+      "sample_time >= {:.3g} s or t_final <= {:.4g} s",
+      file,
+      m.t_final,
+      m.sample_time,
+      samples,
+      m.sys.states(),
+      samples * (n + 1),
+      kMaxPlotValues,
+      max_samples,
+      m.t_final / (max_samples - 1),
+      m.sample_time * (max_samples - 1)));
+}
+
 Model load_model(const std::string& file) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec)) {
+    throw ModelFileError(fmt::format("{}: is a directory (expected a TOML model file)", file));
+  }
   toml::table root;
   try {
     root = toml::parse_file(file);
@@ -141,6 +225,7 @@ Model load_model(const std::string& file) {
     throw ModelFileError(fmt::format(
         "{}:{}:{}: {}", file, e.source().begin.line, e.source().begin.column, e.description()));
   }
+  reject_unknown(file, root, "", {"A", "B", "C", "D", "place", "lqr", "observer", "simulate"});
   Model m;
   Eigen::MatrixXd A = read_matrix(file, require(file, root, "", "A"), "A");
   Eigen::MatrixXd B = read_matrix(file, require(file, root, "", "B"), "B");
@@ -153,15 +238,20 @@ Model load_model(const std::string& file) {
     throw ModelFileError(fmt::format("{}: {}", file, e.what()));
   }
   const Eigen::Index n = m.sys.states(), nu = m.sys.inputs(), ny = m.sys.outputs();
-  if (const toml::table* t = root["place"].as_table()) {
+  if (const toml::table* t = table_of(file, root, "place")) {
+    reject_unknown(file, *t, "place", {"poles"});
     m.place_poles = read_poles(file, require(file, *t, "place", "poles"), "place.poles");
   }
-  if (const toml::table* t = root["lqr"].as_table()) {
+  if (const toml::table* t = table_of(file, root, "lqr")) {
+    reject_unknown(file, *t, "lqr", {"Q", "R"});
     m.lqr_weights.emplace(read_matrix(file, require(file, *t, "lqr", "Q"), "lqr.Q", n),
                           read_matrix(file, require(file, *t, "lqr", "R"), "lqr.R", nu));
   }
-  if (const toml::table* t = root["observer"].as_table()) {
+  if (const toml::table* t = table_of(file, root, "observer")) {
+    reject_unknown(file, *t, "observer", {"poles", "Q", "R"});
     if (const toml::node* p = t->get("poles")) {
+      if (t->get("Q") != nullptr || t->get("R") != nullptr)
+        throw ModelFileError(fmt::format("{}: [observer] give either 'poles' or 'Q' and 'R'", file));
       m.observer_poles = read_poles(file, *p, "observer.poles");
     } else if (t->get("Q") != nullptr || t->get("R") != nullptr) {
       m.observer_weights.emplace(
@@ -173,7 +263,8 @@ Model load_model(const std::string& file) {
   }
   m.x0 = Eigen::VectorXd::Zero(n);
   m.x0(0) = 1;
-  if (const toml::table* t = root["simulate"].as_table()) {
+  if (const toml::table* t = table_of(file, root, "simulate")) {
+    reject_unknown(file, *t, "simulate", {"x0", "t_final", "sample_time"});
     if (const toml::node* x = t->get("x0")) {
       const toml::array* a = x->as_array();
       if (a == nullptr || static_cast<Eigen::Index>(a->size()) != n) {
@@ -181,12 +272,8 @@ Model load_model(const std::string& file) {
                              fmt::format(": expected an array of {} numbers", n));
       }
       for (std::size_t i = 0; i < a->size(); ++i) {
-        const auto v = (*a)[i].value<double>();
-        if (!v || !std::isfinite(*v)) {
-          throw ModelFileError(at(file, *x, "simulate.x0") +
-                               fmt::format(": entry {} is not a finite number", i + 1));
-        }
-        m.x0(static_cast<Eigen::Index>(i)) = *v;
+        m.x0(static_cast<Eigen::Index>(i)) = entry(
+            at(file, *x, "simulate.x0"), (*a)[i].value<double>(), fmt::format("entry {}", i + 1));
       }
     }
     for (const auto& [key, target] : {std::pair<const char*, double*>{"t_final", &m.t_final},
@@ -200,6 +287,7 @@ Model load_model(const std::string& file) {
       }
     }
   }
+  check_simulation_size(file, m);
   return m;
 }
 
@@ -239,201 +327,295 @@ void print_matrix(const char* name, const Eigen::MatrixXd& M) {
   }
 }
 
-// Initial-condition response x(k+1) = Φ x(k) with Φ = e^{(A − BK) T}, written as a data file
-// and plotted with gnuplot (svg or png by the extension of `plot`).
-void plot_response(const Model& m,
-                   const Eigen::MatrixXd& Acl,
-                   const std::string& title,
-                   const std::string& plot) {
+nlohmann::json number_or_inf(double v) {
+  return std::isinf(v) ? nlohmann::json("inf") : nlohmann::json(v);
+}
+
+// The sensitivity of computed poles, for JSON: condition numbers and error bounds, in order.
+void add_conditions(nlohmann::json& j, const std::string& prefix, const std::vector<ss::Eigenvalue>& e) {
+  nlohmann::json cond = nlohmann::json::array(), bound = nlohmann::json::array();
+  bool ill = false;
+  for (const auto& x : e) {
+    cond.push_back(number_or_inf(x.condition));
+    bound.push_back(number_or_inf(x.error_bound));
+    ill = ill || !(x.condition <= ss::kIllConditioned);
+  }
+  j[prefix + "_condition"] = cond;
+  j[prefix + "_error_bound"] = bound;
+  j[prefix + "_ill_conditioned"] = ill;
+}
+
+// A warning and (unless the caller's table shows the condition numbers) a table of the poles
+// whose condition number exceeds kIllConditioned; nothing if none does.
+void print_ill_conditioned(const std::vector<ss::Eigenvalue>& e, bool table = true) {
+  std::size_t count = 0;
+  for (const auto& x : e) count += x.condition <= ss::kIllConditioned ? 0 : 1;
+  if (count == 0) return;
+  fmt::print(
+      "  WARNING: {} of {} poles are ill-conditioned (condition number > {:g}): rounding errors "
+      "of the size of the data's last digit may move them by up to the error bound "
+      "eps * |M| * condition{}\n",
+      count,
+      e.size(),
+      ss::kIllConditioned,
+      table ? "" : " (see the JSON)");
+  if (!table) return;
+  fmt::print("  {:>26} {:>12} {:>12}\n", "pole", "condition", "error bound");
+  for (const auto& x : e) {
+    if (x.condition <= ss::kIllConditioned) continue;
+    fmt::print("  {:>26} {:>12.3g} {:>12.3g}\n", fmt_pole(x.value), x.condition, x.error_bound);
+  }
+}
+
+// Initial-condition response x(k+1) = Φ x(k) with Φ = e^{(A − BK) T}, written sample by sample
+// into the plot's data file and plotted with gnuplot (svg or png by the extension of `plot`).
+PlotResult plot_response(const Model& m,
+                         const Eigen::MatrixXd& Acl,
+                         const std::string& title,
+                         const std::string& plot,
+                         const std::string& plot_data) {
   const ss::Discretization d = ss::zoh(Acl, Eigen::MatrixXd::Zero(Acl.rows(), 1), m.sample_time);
-  const int steps = static_cast<int>(std::ceil(m.t_final / m.sample_time));
-  const ss::Trajectory t =
-      ss::simulate(d.Phi, d.Gamma, m.x0, steps, [](int, const Eigen::VectorXd&) {
-        return Eigen::VectorXd::Zero(1);
-      });
-  const std::string data = plot + ".dat";
-  std::ofstream out(data);
-  if (!out) throw std::runtime_error("cannot write " + data);
-  for (std::size_t k = 0; k < t.states.size(); ++k) {
-    out << m.sample_time * static_cast<double>(k);
-    for (Eigen::Index i = 0; i < t.states[k].size(); ++i) out << ' ' << t.states[k](i);
-    out << '\n';
-  }
-  out.close();
-  const bool png = plot.size() > 4 && plot.substr(plot.size() - 4) == ".png";
-  std::string script = fmt::format(
-      "set terminal {} size 900,600\nset output '{}'\nset title '{}'\nset xlabel 't [s]'\nset "
-      "grid\nplot ",
-      png ? "pngcairo" : "svg",
-      plot,
-      title);
-  for (Eigen::Index i = 0; i < m.x0.size(); ++i) {
-    script +=
-        fmt::format("{}'{}' using 1:{} with lines title 'x{}'", i ? ", " : "", data, i + 2, i + 1);
-  }
-  script += "\n";
-  FILE* gp = popen("gnuplot", "w");
-  if (gp == nullptr) throw std::runtime_error("cannot start gnuplot");
-  std::fputs(script.c_str(), gp);
-  if (pclose(gp) != 0)
-    throw std::runtime_error("gnuplot failed writing " + plot + " (is gnuplot installed?)");
+  const auto samples = static_cast<long>(sample_count(m.t_final, m.sample_time));
+  const PlotData data{"response.dat", [&](std::ostream& out) {
+                        Eigen::VectorXd x = m.x0, next(x.size());
+                        for (long k = 0; k < samples; ++k) {
+                          out << m.sample_time * static_cast<double>(k);
+                          for (Eigen::Index i = 0; i < x.size(); ++i) out << ' ' << x(i);
+                          out << '\n';
+                          next.noalias() = d.Phi * x;
+                          x.swap(next);
+                        }
+                      }};
+  const PlotTerminal term = plot_terminal(plot);
+  return run_gnuplot(
+      {data},
+      [&](const std::filesystem::path& dir) {
+        std::string script = fmt::format(
+            "set terminal {} size 900,600\nset output {}\nset title '{}'\nset xlabel 't [s]'\n"
+            "set grid\nplot ",
+            term.terminal,
+            gnuplot_path(term.output),
+            title);
+        for (Eigen::Index i = 0; i < m.x0.size(); ++i) {
+          script += fmt::format("{}{} using 1:{} with lines title 'x{}'",
+                                i ? ", " : "",
+                                gnuplot_path(dir / data.name),
+                                i + 2,
+                                i + 1);
+        }
+        return script + "\n";
+      },
+      plot_data);
 }
 
 struct Options {
   std::string file;
   std::string json;
   std::string plot;
+  std::string plot_data;
   bool quiet = false;
 };
 
-int run(const Options& o) {
-  Model m;
-  nlohmann::json j;
+void print_open_loop(const Options& o,
+                     const ss::StateSpace& s,
+                     const std::vector<ss::Eigenvalue>& poles,
+                     const ss::RankReport& rc,
+                     const ss::RankReport& ro,
+                     const nlohmann::json& tfs) {
+  fmt::print("delaylmi statespace {}: n = {}, m = {}, p = {}\n",
+             o.file,
+             s.states(),
+             s.inputs(),
+             s.outputs());
+  fmt::print("open-loop poles (sorted by real, imaginary part):\n");
+  fmt::print("  {:>26} {:>12} {:>12} {:>12} {:>12}\n",
+             "pole",
+             "damping",
+             "omega_n",
+             "tau [s]",
+             "condition");
+  for (const auto& e : poles) {
+    const ss::PoleInfo p = ss::pole_info(e.value);
+    fmt::print("  {:>26} {:>12.4g} {:>12.4g} {:>12.4g} {:>12.3g}\n",
+               fmt_pole(p.pole),
+               p.damping,
+               p.natural_frequency,
+               p.time_constant,
+               e.condition);
+  }
+  print_ill_conditioned(poles, /*table=*/false);
+  fmt::print(
+      "controllability: rank {} of {}, cond {:.4g}; observability: rank {} of {}, cond "
+      "{:.4g}\n",
+      rc.rank,
+      s.states(),
+      rc.condition_number,
+      ro.rank,
+      s.states(),
+      ro.condition_number);
+  for (const auto& tf : tfs) {
+    std::string num, den;
+    for (const auto& c : tf["numerator"]) num += fmt::format(" {:.6g}", c.get<double>());
+    for (const auto& c : tf["denominator"]) den += fmt::format(" {:.6g}", c.get<double>());
+    fmt::print("G(u{} -> y{}): num [{} ] / den [{} ]\n",
+               tf["input"].get<int>(),
+               tf["output"].get<int>(),
+               num,
+               den);
+  }
+}
+
+// Everything but loading; `stage` names the part being computed, for error messages.
+void analyse(const Options& o, const Model& m, nlohmann::json& j, std::string& stage) {
   std::optional<Eigen::MatrixXd> K, L;
   std::string k_from;
-  try {
-    m = load_model(o.file);
-    const ss::StateSpace& s = m.sys;
-    const auto poles = ss::eigenvalues(s.A);
-    const auto info = ss::damp(s.A);
-    const ss::RankReport rc = ss::numerical_rank(ss::controllability_matrix(s.A, s.B));
-    const ss::RankReport ro = ss::numerical_rank(ss::observability_matrix(s.A, s.C));
-    j["file"] = o.file;
-    j["states"] = s.states();
-    j["inputs"] = s.inputs();
-    j["outputs"] = s.outputs();
-    j["open_loop_poles"] = to_json(poles);
-    nlohmann::json damp = nlohmann::json::array();
-    for (const auto& p : info) {
-      damp.push_back({{"pole", {p.pole.real(), p.pole.imag()}},
-                      {"damping", p.damping},
-                      {"natural_frequency", p.natural_frequency},
-                      {"time_constant",
-                       std::isinf(p.time_constant) ? nlohmann::json("inf")
-                                                   : nlohmann::json(p.time_constant)}});
+  const ss::StateSpace& s = m.sys;
+  stage = "open-loop poles";
+  const auto poles = ss::eigenvalues_with_condition(s.A);
+  stage = "controllability and observability";
+  const ss::RankReport rc = ss::numerical_rank(ss::controllability_matrix(s.A, s.B));
+  const ss::RankReport ro = ss::numerical_rank(ss::observability_matrix(s.A, s.C));
+  j["file"] = o.file;
+  j["states"] = s.states();
+  j["inputs"] = s.inputs();
+  j["outputs"] = s.outputs();
+  j["open_loop_poles"] = to_json(ss::values(poles));
+  add_conditions(j, "open_loop_pole", poles);
+  nlohmann::json damp = nlohmann::json::array();
+  for (const auto& e : poles) {
+    const ss::PoleInfo p = ss::pole_info(e.value);
+    damp.push_back({{"pole", {p.pole.real(), p.pole.imag()}},
+                    {"damping", p.damping},
+                    {"natural_frequency", p.natural_frequency},
+                    {"time_constant", number_or_inf(p.time_constant)},
+                    {"condition", number_or_inf(e.condition)}});
+  }
+  j["damp"] = damp;
+  j["controllability_rank"] = rc.rank;
+  j["controllability_condition"] = rc.condition_number;
+  j["observability_rank"] = ro.rank;
+  j["observability_condition"] = ro.condition_number;
+  j["rank_tolerance"] = "max(rows, cols) * eps * sigma_max";
+  nlohmann::json tfs = nlohmann::json::array();
+  for (Eigen::Index in = 0; in < s.inputs(); ++in) {
+    for (Eigen::Index out = 0; out < s.outputs(); ++out) {
+      stage = "transfer functions";
+      const ss::TransferFunction tf = ss::transfer_function(s, in, out);
+      tfs.push_back({{"input", in + 1},
+                     {"output", out + 1},
+                     {"numerator", to_json(tf.numerator)},
+                     {"denominator", to_json(tf.denominator)},
+                     {"zeros", to_json(ss::transfer_zeros(tf))}});
     }
-    j["damp"] = damp;
-    j["controllability_rank"] = rc.rank;
-    j["controllability_condition"] = rc.condition_number;
-    j["observability_rank"] = ro.rank;
-    j["observability_condition"] = ro.condition_number;
-    j["rank_tolerance"] = "max(rows, cols) * eps * sigma_max";
-    nlohmann::json tfs = nlohmann::json::array();
-    for (Eigen::Index in = 0; in < s.inputs(); ++in) {
-      for (Eigen::Index out = 0; out < s.outputs(); ++out) {
-        const ss::TransferFunction tf = ss::transfer_function(s, in, out);
-        tfs.push_back({{"input", in + 1},
-                       {"output", out + 1},
-                       {"numerator", to_json(tf.numerator)},
-                       {"denominator", to_json(tf.denominator)},
-                       {"zeros", to_json(ss::transfer_zeros(tf))}});
-      }
-    }
-    j["transfer_functions"] = tfs;
+  }
+  j["transfer_functions"] = tfs;
+  if (!o.quiet) print_open_loop(o, s, poles, rc, ro, tfs);
+  if (m.place_poles) {
+    stage = "[place]";
+    const ss::PlacementResult p = ss::place(s.A, s.B, *m.place_poles);
+    j["place"] = {{"K", to_json(p.K)},
+                  {"closed_loop_poles", to_json(p.closed_loop)},
+                  {"requested_poles", to_json(p.requested)},
+                  {"max_pole_error", p.max_pole_error},
+                  {"method", p.method}};
+    add_conditions(j["place"], "closed_loop", p.closed_loop_detail);
+    K = p.K;
+    k_from = "place";
     if (!o.quiet) {
-      fmt::print("delaylmi statespace {}: n = {}, m = {}, p = {}\n",
-                 o.file,
-                 s.states(),
-                 s.inputs(),
-                 s.outputs());
-      fmt::print("open-loop poles (sorted by real, imaginary part):\n");
-      fmt::print("  {:>26} {:>12} {:>12} {:>12}\n", "pole", "damping", "omega_n", "tau [s]");
-      for (const auto& p : info) {
-        fmt::print("  {:>26} {:>12.4g} {:>12.4g} {:>12.4g}\n",
-                   fmt_pole(p.pole),
-                   p.damping,
-                   p.natural_frequency,
-                   p.time_constant);
-      }
-      fmt::print(
-          "controllability: rank {} of {}, cond {:.4g}; observability: rank {} of {}, cond "
-          "{:.4g}\n",
-          rc.rank,
-          s.states(),
-          rc.condition_number,
-          ro.rank,
-          s.states(),
-          ro.condition_number);
-      for (const auto& tf : tfs) {
-        std::string num, den;
-        for (const auto& c : tf["numerator"]) num += fmt::format(" {:.6g}", c.get<double>());
-        for (const auto& c : tf["denominator"]) den += fmt::format(" {:.6g}", c.get<double>());
-        fmt::print("G(u{} -> y{}): num [{} ] / den [{} ]\n",
-                   tf["input"].get<int>(),
-                   tf["output"].get<int>(),
-                   num,
-                   den);
-      }
+      print_matrix("place: K (u = -Kx)", p.K);
+      fmt::print("  method {}, eig(A - BK): {}\n  max relative pole error {:.2e}\n",
+                 p.method,
+                 fmt_poles(p.closed_loop),
+                 p.max_pole_error);
+      print_ill_conditioned(p.closed_loop_detail);
     }
-    if (m.place_poles) {
-      const ss::PlacementResult p = ss::place(s.A, s.B, *m.place_poles);
-      j["place"] = {{"K", to_json(p.K)},
-                    {"closed_loop_poles", to_json(p.closed_loop)},
-                    {"requested_poles", to_json(p.requested)},
-                    {"max_pole_error", p.max_pole_error},
-                    {"method", p.method}};
-      K = p.K;
-      k_from = "place";
-      if (!o.quiet) {
-        print_matrix("place: K (u = -Kx)", p.K);
-        fmt::print("  method {}, eig(A - BK): {}\n  max relative pole error {:.2e}\n",
-                   p.method,
-                   fmt_poles(p.closed_loop),
-                   p.max_pole_error);
-      }
+  }
+  if (m.lqr_weights) {
+    stage = "[lqr]";
+    const ss::LqrResult l = ss::lqr(s.A, s.B, m.lqr_weights->first, m.lqr_weights->second);
+    j["lqr"] = {{"K", to_json(l.K)},
+                {"P", to_json(l.P)},
+                {"closed_loop_poles", to_json(l.closed_loop)},
+                {"riccati_residual_rel", l.riccati_residual_rel}};
+    add_conditions(j["lqr"], "closed_loop", l.closed_loop_detail);
+    K = l.K;
+    k_from = "lqr";
+    if (!o.quiet) {
+      print_matrix("lqr: K (u = -Kx)", l.K);
+      fmt::print("  eig(A - BK): {}\n  Riccati residual (relative) {:.2e}\n",
+                 fmt_poles(l.closed_loop),
+                 l.riccati_residual_rel);
+      print_ill_conditioned(l.closed_loop_detail);
     }
-    if (m.lqr_weights) {
-      const ss::LqrResult l = ss::lqr(s.A, s.B, m.lqr_weights->first, m.lqr_weights->second);
-      j["lqr"] = {{"K", to_json(l.K)},
-                  {"P", to_json(l.P)},
-                  {"closed_loop_poles", to_json(l.closed_loop)},
-                  {"riccati_residual_rel", l.riccati_residual_rel}};
-      K = l.K;
-      k_from = "lqr";
-      if (!o.quiet) {
-        print_matrix("lqr: K (u = -Kx)", l.K);
-        fmt::print("  eig(A - BK): {}\n  Riccati residual (relative) {:.2e}\n",
-                   fmt_poles(l.closed_loop),
-                   l.riccati_residual_rel);
-      }
+  }
+  if (m.observer_poles || m.observer_weights) {
+    stage = "[observer]";
+    const ss::ObserverResult ob =
+        m.observer_poles
+            ? ss::place_observer(s.A, s.C, *m.observer_poles)
+            : ss::lq_observer(s.A, s.C, m.observer_weights->first, m.observer_weights->second);
+    j["observer"] = {
+        {"L", to_json(ob.L)},
+        {"error_poles", to_json(ob.error_poles)},
+        {"method", m.observer_poles ? "place(A', C', poles)'" : "lqr(A', C', Q, R)'"}};
+    add_conditions(j["observer"], "error_pole", ob.error_pole_detail);
+    L = ob.L;
+    if (!o.quiet) {
+      print_matrix("observer: L (error dynamics A - LC)", ob.L);
+      fmt::print("  eig(A - LC): {}\n", fmt_poles(ob.error_poles));
+      print_ill_conditioned(ob.error_pole_detail);
     }
-    if (m.observer_poles || m.observer_weights) {
-      const ss::ObserverResult ob =
-          m.observer_poles
-              ? ss::place_observer(s.A, s.C, *m.observer_poles)
-              : ss::lq_observer(s.A, s.C, m.observer_weights->first, m.observer_weights->second);
-      j["observer"] = {
-          {"L", to_json(ob.L)},
-          {"error_poles", to_json(ob.error_poles)},
-          {"method", m.observer_poles ? "place(A', C', poles)'" : "lqr(A', C', Q, R)'"}};
-      L = ob.L;
-      if (!o.quiet) {
-        print_matrix("observer: L (error dynamics A - LC)", ob.L);
-        fmt::print("  eig(A - LC): {}\n", fmt_poles(ob.error_poles));
-      }
+  }
+  if (K && L) {
+    stage = "controller + observer";
+    const auto cl = ss::eigenvalues_with_condition(ss::observer_closed_loop(s.A, s.B, s.C, *K, *L));
+    j["observer_closed_loop"] = {{"controller", k_from}, {"poles", to_json(ss::values(cl))}};
+    add_conditions(j["observer_closed_loop"], "pole", cl);
+    if (!o.quiet) {
+      fmt::print("controller ({}) + observer, 2n closed loop: {}\n", k_from, fmt_poles(ss::values(cl)));
+      print_ill_conditioned(cl);
     }
-    if (K && L) {
-      const Eigen::MatrixXd M = ss::observer_closed_loop(s.A, s.B, s.C, *K, *L);
-      j["observer_closed_loop"] = {{"controller", k_from}, {"poles", to_json(ss::eigenvalues(M))}};
-      if (!o.quiet)
-        fmt::print("controller ({}) + observer, 2n closed loop: {}\n",
-                   k_from,
-                   fmt_poles(ss::eigenvalues(M)));
+  }
+  if (!o.plot.empty()) {
+    stage = "--plot";
+    const Eigen::MatrixXd Acl = K ? Eigen::MatrixXd(s.A - s.B * *K) : s.A;
+    const PlotResult r = plot_response(m,
+                                       Acl,
+                                       K ? "initial-condition response, u = -Kx (" + k_from + ")"
+                                         : "open-loop initial-condition response",
+                                       o.plot,
+                                       o.plot_data);
+    if (r.outcome != PlotOutcome::kWritten) {
+      throw std::runtime_error(fmt::format("--plot {}: {}", o.plot, r.message));
     }
-    if (!o.plot.empty()) {
-      const Eigen::MatrixXd Acl = K ? Eigen::MatrixXd(s.A - s.B * *K) : s.A;
-      plot_response(m,
-                    Acl,
-                    K ? "initial-condition response, u = -Kx (" + k_from + ")"
-                      : "open-loop initial-condition response",
-                    o.plot);
-      if (!o.quiet) fmt::print("plot written to {} (data {}.dat)\n", o.plot, o.plot);
+    j["plot"] = o.plot;
+    if (!r.data_dir.empty()) j["plot_data"] = r.data_dir.string();
+    if (!o.quiet) {
+      fmt::print("plot written to {}{}\n",
+                 o.plot,
+                 r.data_dir.empty() ? std::string()
+                                    : fmt::format(" (data and plot.gp in {})", r.data_dir.string()));
     }
-  } catch (const std::invalid_argument& e) {  // ModelFileError and StateSpaceError
+  }
+}
+
+int run(const Options& o) {
+  nlohmann::json j;
+  std::string stage = "reading the model";
+  try {
+    const Model m = load_model(o.file);
+    analyse(o, m, j, stage);
+  } catch (const ModelFileError& e) {  // names the file (and key) itself
     fmt::print(stderr, "error: {}\n", e.what());
     return kExitInvalidInput;
+  } catch (const std::invalid_argument& e) {  // StateSpaceError of an analysis
+    fmt::print(stderr, "error: {}: {}: {}\n", o.file, stage, e.what());
+    return kExitInvalidInput;
+  } catch (const std::bad_alloc&) {
+    fmt::print(stderr, "error: {}: {}: out of memory\n", o.file, stage);
+    return kExitFailure;
   } catch (const std::runtime_error& e) {  // the plot could not be written
-    fmt::print(stderr, "error: {}\n", e.what());
+    fmt::print(stderr, "error: {}: {}: {}\n", o.file, stage, e.what());
     return kExitFailure;
   }
   write_json(o.json, j);
@@ -451,6 +633,7 @@ void register_statespace(CLI::App& app) {
   add_json_option(cmd, opts->json, "the results");
   cmd->add_option(
       "--plot", opts->plot, "Plot the initial-condition response to this .svg or .png (gnuplot)");
+  add_plot_data_option(cmd, opts->plot_data);
   cmd->add_flag("--quiet", opts->quiet, "Print nothing but errors (and --json -)");
   cmd->callback([opts] {
     const int code = run(*opts);

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <new>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -20,6 +21,7 @@
 
 #include "commands/commands.hpp"
 #include "commands/json_file.hpp"
+#include "commands/plot.hpp"
 
 namespace delaylmi::cli {
 namespace {
@@ -231,38 +233,43 @@ int run_max_delay(const Common& c, double tolerance) {
   return r.found ? kExitOk : kExitFailure;
 }
 
-// gnuplot of (x, y) pairs to a PNG; returns false (and says why) when gnuplot is absent/fails.
+// gnuplot of (x, y) pairs to a PNG (data and script temporary, or kept in `plot_data`/`stem`);
+// returns false when gnuplot is absent or fails.
 bool plot_xy(const std::filesystem::path& png,
              const std::string& title,
              const std::string& xlabel,
              const std::string& ylabel,
              const std::vector<std::pair<double, double>>& xy,
-             bool logy) {
-  const std::filesystem::path dat = png.string() + ".dat";
-  {
-    std::ofstream f(dat);
-    for (const auto& [x, y] : xy) f << fmt::format("{:.10g} {:.10g}\n", x, y);
-  }
-  const std::filesystem::path gp = png.string() + ".gp";
-  {
-    std::ofstream f(gp);
-    f << "set terminal pngcairo size 800,500\nset output '" << png.string() << "'\n"
-      << "set title '" << title << "'\nset xlabel '" << xlabel << "'\nset ylabel '" << ylabel
-      << "'\nset grid\n"
-      << (logy ? "set logscale y\n" : "") << "plot '" << dat.string()
-      << "' using 1:2 with linespoints notitle\n";
-  }
-  const int rc =
-      std::system(fmt::format("gnuplot '{}' > /dev/null 2>&1", gp.string()).c_str());  // NOLINT
-  std::filesystem::remove(gp);
-  return rc == 0 && std::filesystem::exists(png);
+             bool logy,
+             const std::string& plot_data) {
+  const PlotData data{png.stem().string() + ".dat", [&](std::ostream& out) {
+                        for (const auto& [x, y] : xy) out << fmt::format("{:.10g} {:.10g}\n", x, y);
+                      }};
+  const PlotTerminal term = plot_terminal(png);
+  const PlotResult r = run_gnuplot(
+      {data},
+      [&](const std::filesystem::path& dir) {
+        return fmt::format(
+            "set terminal {} size 800,500\nset output {}\nset title '{}'\nset xlabel '{}'\n"
+            "set ylabel '{}'\nset grid\n{}plot {} using 1:2 with linespoints notitle\n",
+            term.terminal,
+            gnuplot_path(term.output),
+            title,
+            xlabel,
+            ylabel,
+            logy ? "set logscale y\n" : "",
+            gnuplot_path(dir / data.name));
+      },
+      plot_data.empty() ? std::string() : (std::filesystem::path(plot_data) / png.stem()).string());
+  return r.outcome == PlotOutcome::kWritten && term.output == png;
 }
 
 int run_doa(const Common& c,
             std::optional<double> delay,
             bool ramp,
             bool with_rho2,
-            const std::string& report) {
+            const std::string& report,
+            const std::string& plot_data) {
   Loaded l = load(c);
   l.options.include_rho2 = with_rho2;
   const double d = delay.value_or(ramp ? 1.4690 : 1.3997);
@@ -334,9 +341,10 @@ int run_doa(const Common& c,
     }
     const auto dpng = dir / (stem + "_delta_max.png");
     const auto mpng = dir / (stem + "_margin.png");
-    const bool p1 = plot_xy(dpng, "delta_max vs delay", "delay [s]", "delta_max", dcurve, false);
+    const bool p1 =
+        plot_xy(dpng, "delta_max vs delay", "delay [s]", "delta_max", dcurve, false, plot_data);
     const bool p2 =
-        plot_xy(mpng, "verified margin vs delay", "delay [s]", "margin t", mcurve, true);
+        plot_xy(mpng, "verified margin vs delay", "delay [s]", "margin t", mcurve, true, plot_data);
     std::ofstream f(md);
     f << "# Domain-of-attraction estimate: bilateral teleoperation under delay and saturation\n\n"
       << "Computed by `delaylmi teleop doa` from " << l.problem.origin << " (" << l.problem.title
@@ -446,6 +454,9 @@ void register_teleop(CLI::App& app) {
     } catch (const std::invalid_argument& e) {
       fmt::print(stderr, "error: {}\n", e.what());
       throw CLI::RuntimeError(kExitInvalidInput);
+    } catch (const std::bad_alloc&) {
+      fmt::print(stderr, "error: teleop max-delay: out of memory\n");
+      throw CLI::RuntimeError(kExitFailure);
     }
     if (code != kExitOk) throw CLI::RuntimeError(code);
   });
@@ -457,6 +468,7 @@ void register_teleop(CLI::App& app) {
   auto ramp = std::make_shared<bool>(false);
   auto rho2 = std::make_shared<bool>(false);
   auto report = std::make_shared<std::string>();
+  auto plot_data = std::make_shared<std::string>();
   add_common(doa, *dc);
   doa->add_option("--delay", *delay, "delay [s] (default 1.3997, or 1.4690 with --ramp)")
       ->check(CLI::PositiveNumber);
@@ -464,13 +476,17 @@ void register_teleop(CLI::App& app) {
   doa->add_flag(
       "--with-rho2", *rho2, "include rho_m2 + rho_s2 in the bound (consistent Gamma_delta)");
   doa->add_option("--report", *report, "write a Markdown report (plots beside it)");
-  doa->callback([dc, delay, ramp, rho2, report] {
+  add_plot_data_option(doa, *plot_data)->needs(doa->get_option("--report"));
+  doa->callback([dc, delay, ramp, rho2, report, plot_data] {
     int code = kExitOk;
     try {
-      code = run_doa(*dc, *delay, *ramp, *rho2, *report);
+      code = run_doa(*dc, *delay, *ramp, *rho2, *report, *plot_data);
     } catch (const std::invalid_argument& e) {
       fmt::print(stderr, "error: {}\n", e.what());
       throw CLI::RuntimeError(kExitInvalidInput);
+    } catch (const std::bad_alloc&) {
+      fmt::print(stderr, "error: teleop doa: out of memory\n");
+      throw CLI::RuntimeError(kExitFailure);
     }
     if (code != kExitOk) throw CLI::RuntimeError(code);
   });

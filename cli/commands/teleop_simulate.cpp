@@ -4,6 +4,7 @@
 #include <chrono>
 #include <fstream>
 #include <memory>
+#include <new>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -17,6 +18,7 @@
 
 #include "commands/commands.hpp"
 #include "commands/json_file.hpp"
+#include "commands/plot.hpp"
 
 namespace delaylmi::cli {
 namespace {
@@ -28,6 +30,7 @@ struct SimulateOptions {
   std::optional<double> duration;
   std::string csv;
   std::string plot;
+  std::string plot_data;
   std::string json;
   bool quiet = false;
 };
@@ -127,24 +130,48 @@ int run_simulate(const SimulateOptions& o) {
           100 * r.saturated_fraction);
       fmt::print("  runtime {:.2f} s\n", runtime);
     }
-    if (!o.csv.empty() || !o.plot.empty()) {
-      const std::string csv = o.csv.empty() ? o.plot + ".csv" : o.csv;
-      tp::write_csv(ts, std::filesystem::path(csv));
-      j["csv"] = csv;
-      if (!o.quiet) fmt::print("  CSV written to {}\n", csv);
-      if (!o.plot.empty()) {
-        const tp::PlotReport rep = tp::plot_simulation(csv, o.plot, p.dof(), s.wall_y);
-        j["plot"] = rep.written ? nlohmann::json(rep.output.string()) : nlohmann::json(nullptr);
-        if (!o.quiet) {
-          if (rep.written)
-            fmt::print("  plot written to {} ({})\n", rep.output.string(), rep.terminal);
-          if (!rep.message.empty()) fmt::print("  note: {}\n", rep.message);
-        }
+    if (!o.csv.empty()) {
+      tp::write_csv(ts, std::filesystem::path(o.csv));
+      j["csv"] = o.csv;
+      if (!o.quiet) fmt::print("  CSV written to {}\n", o.csv);
+    }
+    if (!o.plot.empty()) {
+      // The plot reads its own copy of the CSV (temporary unless --plot-data).
+      const PlotData data{"simulation.csv", [&](std::ostream& out) { tp::write_csv(ts, out); }};
+      const PlotTerminal term = plot_terminal(o.plot);
+      const PlotResult rep = run_gnuplot(
+          {data},
+          [&](const std::filesystem::path& dir) {
+            return tp::simulation_plot_script(gnuplot_path(dir / data.name),
+                                              gnuplot_path(term.output),
+                                              term.terminal,
+                                              p.dof(),
+                                              s.wall_y);
+          },
+          o.plot_data);
+      if (rep.outcome == PlotOutcome::kGnuplotFailed) {
+        throw std::runtime_error(fmt::format("--plot {}: {}", o.plot, rep.message));
+      }
+      const bool written = rep.outcome == PlotOutcome::kWritten;
+      j["plot"] = written ? nlohmann::json(term.output.string()) : nlohmann::json(nullptr);
+      if (!rep.data_dir.empty()) j["plot_data"] = rep.data_dir.string();
+      if (!o.quiet) {
+        if (written) fmt::print("  plot written to {} ({})\n", term.output.string(), term.terminal);
+        if (!term.note.empty()) fmt::print("  note: {}\n", term.note);
+        if (!written) fmt::print("  note: {}: no plot\n", rep.message);
+        if (!rep.data_dir.empty())
+          fmt::print("  plot data and plot.gp kept in {}\n", rep.data_dir.string());
       }
     }
   } catch (const std::invalid_argument& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return kExitInvalidInput;
+  } catch (const std::bad_alloc&) {
+    fmt::print(stderr,
+               "error: teleop simulate: out of memory ({} s at step {} s)\n",
+               s.duration_seconds,
+               s.step_seconds);
+    return kExitFailure;
   } catch (const std::runtime_error& e) {  // divergence, or an output file could not be written
     fmt::print(stderr, "error: {}\n", e.what());
     return kExitFailure;
@@ -168,6 +195,7 @@ void add_teleop_simulate(CLI::App& teleop) {
   cmd->add_option("--csv", opts->csv, "Write the time series as CSV to this file");
   cmd->add_option(
       "--plot", opts->plot, "Plot positions, error and forces to this .png or .svg (gnuplot)");
+  add_plot_data_option(cmd, opts->plot_data);
   add_json_option(cmd, opts->json, "the summary");
   cmd->add_flag("--quiet", opts->quiet, "Print nothing but errors (and --json -)");
   cmd->callback([opts] {

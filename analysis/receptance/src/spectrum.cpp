@@ -298,6 +298,18 @@ Spectrum delayed_spectrum(const SecondOrderSystem& system,
         fmt::format("gain k has {} entries, expected 2N = {} ([f; g])", k.size(), 2 * n));
   }
   detail::check_finite("gain", "k", k);
+  for (const int nodes : {settings.collocation_nodes, settings.check_nodes}) {
+    if (generator_order(n, nodes) > kMaxGeneratorOrder) {
+      throw InvalidInput(fmt::format(
+          "spectrum: {} collocation nodes give a generator of order 2N(nodes + 1) = {:g}, above "
+          "{} (at most {} nodes for N = {})",
+          nodes,
+          generator_order(n, nodes),
+          kMaxGeneratorOrder,
+          max_collocation_nodes(n),
+          n));
+    }
+  }
   const CharacteristicMatrix cm(system, delays, k);
   Spectrum out;
   out.sigma = settings.sigma;

@@ -134,7 +134,8 @@ LqrResult lqr(const Eigen::MatrixXd& A,
   const Eigen::MatrixXd residual = AtP + PA - PGP + Q;
   const double denom = AtP.norm() + PA.norm() + PGP.norm() + Q.norm();
   r.riccati_residual_rel = denom > 0 ? residual.norm() / denom : residual.norm();
-  r.closed_loop = eigenvalues(A - B * r.K);
+  r.closed_loop_detail = eigenvalues_with_condition(A - B * r.K);
+  r.closed_loop = values(r.closed_loop_detail);
   return r;
 }
 

@@ -14,7 +14,8 @@ ObserverResult place_observer(const Eigen::MatrixXd& A,
   const PlacementResult p = place(A.transpose(), C.transpose(), poles);
   ObserverResult r;
   r.L = p.K.transpose();
-  r.error_poles = eigenvalues(A - r.L * C);
+  r.error_pole_detail = eigenvalues_with_condition(A - r.L * C);
+  r.error_poles = values(r.error_pole_detail);
   r.max_pole_error = p.max_pole_error;
   return r;
 }
@@ -28,7 +29,8 @@ ObserverResult lq_observer(const Eigen::MatrixXd& A,
   const LqrResult q = lqr(A.transpose(), C.transpose(), Qo, Ro);
   ObserverResult r;
   r.L = q.K.transpose();
-  r.error_poles = eigenvalues(A - r.L * C);
+  r.error_pole_detail = eigenvalues_with_condition(A - r.L * C);
+  r.error_poles = values(r.error_pole_detail);
   r.riccati_residual_rel = q.riccati_residual_rel;
   return r;
 }

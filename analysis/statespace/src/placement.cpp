@@ -315,7 +315,8 @@ PlacementResult place(const Eigen::MatrixXd& A,
     r.K = place_multi_input(A, B, poles, r.eigenvector_condition, r.sweeps);
     r.method = "knv0";
   }
-  r.closed_loop = eigenvalues(A - B * r.K);
+  r.closed_loop_detail = eigenvalues_with_condition(A - B * r.K);
+  r.closed_loop = values(r.closed_loop_detail);
   r.max_pole_error = max_matched_error(r.requested, r.closed_loop);
   return r;
 }

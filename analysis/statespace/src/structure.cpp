@@ -5,6 +5,9 @@
 #include <limits>
 
 #include <Eigen/SVD>
+#include <fmt/core.h>
+
+#include "analysis/statespace/error.hpp"
 
 #include "analysis/statespace/poles.hpp"
 #include "analysis/statespace/state_space.hpp"
@@ -35,7 +38,17 @@ Eigen::MatrixXd controllability_matrix(const Eigen::MatrixXd& A, const Eigen::Ma
   const Eigen::Index n = A.rows(), m = B.cols();
   Eigen::MatrixXd Co(n, n * m);
   Co.leftCols(m) = B;
-  for (Eigen::Index k = 1; k < n; ++k) Co.middleCols(k * m, m) = A * Co.middleCols((k - 1) * m, m);
+  for (Eigen::Index k = 1; k < n; ++k) {
+    Co.middleCols(k * m, m) = A * Co.middleCols((k - 1) * m, m);
+    if (!Co.middleCols(k * m, m).allFinite()) {
+      throw StateSpaceError(fmt::format(
+          "controllability_matrix: A^{} B overflows double precision (|A| up to {:g}, n = {}); "
+          "rescale the model's units",
+          k,
+          A.cwiseAbs().maxCoeff(),
+          n));
+    }
+  }
   return Co;
 }
 

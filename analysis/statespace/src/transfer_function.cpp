@@ -126,6 +126,17 @@ TransferFunction transfer_function(const StateSpace& sys, Eigen::Index input, Ei
   const Eigen::VectorXd p1 = poly_from_roots(lambda1);
   tf.numerator = p1 - tf.denominator + d * tf.denominator;
   tf.numerator(0) = d;  // the leading coefficients of both monic expansions cancel exactly
+  if (!tf.denominator.allFinite() || !tf.numerator.allFinite()) {
+    double largest = 0;
+    for (const auto& l : lambda0) largest = std::max(largest, std::abs(l));
+    throw StateSpaceError(fmt::format(
+        "transfer_function: the polynomial coefficients of G(u{} -> y{}) overflow double "
+        "precision (n = {} poles of modulus up to {:g}); rescale the model's units",
+        input + 1,
+        output + 1,
+        n,
+        largest));
+  }
 
   // Round-off bound of each coefficient of the two eigenvalue expansions: a perturbation of
   // each eigenvalue by eps · ‖A‖ moves e_k by at most ‖A‖ e_{k−1}(|λ|) · eps per eigenvalue.

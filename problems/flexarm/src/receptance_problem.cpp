@@ -4,6 +4,8 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <system_error>
+#include <utility>
 
 #include <fmt/core.h>
 #include <fmt/format.h>
@@ -26,6 +28,7 @@ struct Reader {
     throw InvalidInput(fmt::format("{}: {}: {}", source, key, rule));
   }
   double number(View v, std::string_view key) const {
+    if (!v) fail(key, "missing (expected a number)");
     if (const auto d = v.value<double>()) {
       if (!std::isfinite(*d)) fail(key, "expected a finite number");
       return *d;
@@ -169,7 +172,7 @@ ReceptanceProblem parse_receptance_problem(std::string_view toml_text,
   p.delays.validate(fmt::format("{}: feedback", source));
 
   const View de = top["design"];
-  if (!de.is_table()) r.fail("design", "missing: give at least poles and Ms");
+  if (!de.is_table()) r.fail("design", "missing: give at least the poles (and Ms for a robust design)");
   reject_unknown(r,
                  *de.as_table(),
                  "design.",
@@ -191,7 +194,10 @@ ReceptanceProblem parse_receptance_problem(std::string_view toml_text,
     r.fail("design.poles", "expected an array of [re, im] (a complex entry implies its conjugate)");
   for (std::size_t i = 0; i < poles->size(); ++i)
     p.poles.push_back(r.complex(View(poles->get(i)), fmt::format("design.poles[{}]", i)));
-  p.design.target_ms = r.number(de["Ms"], "design.Ms");
+  if (de["Ms"]) {  // optional: only the robust design and the Ms constraint use it
+    p.design.target_ms = r.number(de["Ms"], "design.Ms");
+    p.ms_given = true;
+  }
   if (const auto o = de["optimizer"].value<std::string>()) {
     const auto k = rc::parse_optimizer(*o);
     if (!k) r.fail("design.optimizer", fmt::format("'{}': expected ga, ipopt or nlopt", *o));
@@ -243,6 +249,23 @@ ReceptanceProblem parse_receptance_problem(std::string_view toml_text,
         r.optional_number(sp["report_step"], "spectrum.report_step").value_or(p.report_grid.step);
   }
   p.spectrum.validate(fmt::format("{}: spectrum", source));
+  if (p.plant) {
+    for (const auto& [key, nodes] : {std::pair{"spectrum.nodes", p.spectrum.collocation_nodes},
+                                     std::pair{"spectrum.check_nodes", p.spectrum.check_nodes}}) {
+      const double order = rc::generator_order(p.plant->dofs(), nodes);
+      if (order > rc::kMaxGeneratorOrder) {
+        r.fail(key,
+               fmt::format("{} nodes give a collocated generator of order 2N(nodes + 1) = {:g} "
+                           "({:.3g} GB dense); at most order {} is allowed: nodes <= {} for N = {}",
+                           nodes,
+                           order,
+                           order * order * 8 / 1e9,
+                           rc::kMaxGeneratorOrder,
+                           rc::max_collocation_nodes(p.plant->dofs()),
+                           p.plant->dofs()));
+      }
+    }
+  }
   p.report_grid.validate(fmt::format("{}: spectrum.report_step", source));
   if (const View ch = top["check"]; ch) {
     if (!ch.is_table()) r.fail("check", "expected a table");
@@ -329,6 +352,9 @@ ReceptanceProblem parse_receptance_problem(std::string_view toml_text,
 }
 
 ReceptanceProblem load_receptance_problem(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw InvalidInput(fmt::format("{}: is a directory (expected a .toml problem file)", path.string()));
   std::ifstream in(path);
   if (!in) throw InvalidInput(fmt::format("{}: cannot open the file", path.string()));
   std::stringstream ss;

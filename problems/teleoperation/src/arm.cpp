@@ -70,6 +70,17 @@ double golden_section(const std::function<double(double)>& f, double a, double b
   return fc <= fd ? c : d;
 }
 
+// ϱ1 > 0 and ϱ2 finite, or the arm's data are too extreme for double precision.
+void check_bounds(const InertiaBounds& b) {
+  if (!(std::isfinite(b.rho2) && b.rho1 > 0 && b.rho1 <= b.rho2)) {
+    throw TeleoperationDataError(fmt::format(
+        "arm: the inertia bounds rho1 = {:g}, rho2 = {:g} are not 0 < rho1 <= rho2 < inf: the "
+        "masses and lengths are too extreme for double precision",
+        b.rho1,
+        b.rho2));
+  }
+}
+
 }  // namespace
 
 void PlanarArm::validate(std::string_view name) const {
@@ -80,21 +91,29 @@ void PlanarArm::validate(std::string_view name) const {
         "{}.lengths: has {} entries but masses has {}", name, lengths.size(), masses.size()));
   }
   for (Eigen::Index i = 0; i < masses.size(); ++i) {
-    if (!(std::isfinite(masses(i)) && masses(i) > 0)) {
-      throw TeleoperationDataError(
-          fmt::format("{}.masses: entry {} (m{}) = {}: expected a finite mass > 0 [kg]",
-                      name,
-                      i + 1,
-                      i + 1,
-                      masses(i)));
+    if (!(std::isfinite(masses(i)) && masses(i) > 0 && masses(i) <= kMaxLinkMass)) {
+      throw TeleoperationDataError(fmt::format(
+          "{}.masses: entry {} (m{}) = {:g}: expected a mass > 0 and <= {:g} kg{}",
+          name,
+          i + 1,
+          i + 1,
+          masses(i),
+          kMaxLinkMass,
+          masses(i) > kMaxLinkMass ? " (beyond that the inertia bounds lose their meaning and "
+                                     "overflow double precision)"
+                                   : ""));
     }
-    if (!(std::isfinite(lengths(i)) && lengths(i) > 0)) {
-      throw TeleoperationDataError(
-          fmt::format("{}.lengths: entry {} (l{}) = {}: expected a finite length > 0 [m]",
-                      name,
-                      i + 1,
-                      i + 1,
-                      lengths(i)));
+    if (!(std::isfinite(lengths(i)) && lengths(i) > 0 && lengths(i) <= kMaxLinkLength)) {
+      throw TeleoperationDataError(fmt::format(
+          "{}.lengths: entry {} (l{}) = {:g}: expected a length > 0 and <= {:g} m{}",
+          name,
+          i + 1,
+          i + 1,
+          lengths(i),
+          kMaxLinkLength,
+          lengths(i) > kMaxLinkLength ? " (beyond that the inertia bounds lose their meaning and "
+                                        "overflow double precision)"
+                                      : ""));
     }
   }
 }
@@ -225,6 +244,7 @@ InertiaBounds inertia_bounds(const PlanarArm& arm, const InertiaBoundsSettings& 
     b.rho1 = b.rho2 = b.grid_rho1 = b.grid_rho2 = lambda_min(mass_matrix(arm, q));
     b.q_min = b.q_max = q;
     b.evaluations = 1;
+    check_bounds(b);
     return b;
   }
   const Eigen::Index dims = n - 1;  // q2 … qn
@@ -285,6 +305,7 @@ InertiaBounds inertia_bounds(const PlanarArm& arm, const InertiaBoundsSettings& 
   b.rho2 = -fmax;
   b.q_min = xmin;
   b.q_max = xmax;
+  check_bounds(b);
   return b;
 }
 

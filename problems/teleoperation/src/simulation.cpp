@@ -220,9 +220,14 @@ SimulationResult simulate(const TeleoperationProblem& problem) {
   problem.validate();
   const SimulationSettings& s = problem.simulation;
   const Eigen::Index n = problem.dof();
+  s.require_initial_state(n);
   const double h = s.step_seconds;
   const auto steps = static_cast<long>(std::llround(s.duration_seconds / h));
-  const long every = std::max(1L, static_cast<long>(std::llround(s.sample_interval_seconds / h)));
+  // (the ratio is capped: a sample interval beyond the duration stores the ends only)
+  const long every = std::max(
+      1L,
+      static_cast<long>(std::llround(
+          std::min(s.sample_interval_seconds / h, static_cast<double>(steps) + 1))));
 
   ClosedLoop loop(problem);
   History hist_m(n, steps, h), hist_s(n, steps, h);
@@ -322,34 +327,11 @@ void write_csv(const TimeSeries& series, const std::filesystem::path& path) {
   if (!out) throw std::runtime_error(fmt::format("error writing {}", path.string()));
 }
 
-PlotReport plot_simulation(const std::filesystem::path& csv,
-                           const std::filesystem::path& output,
-                           Eigen::Index n,
-                           double y_wall) {
-  PlotReport rep;
-  rep.output = output;
-  if (std::system("command -v gnuplot > /dev/null 2>&1") != 0) {
-    rep.message = "gnuplot is not installed: only the CSV was written";
-    return rep;
-  }
-  const auto has_terminal = [](const char* term) {
-    const std::string cmd =
-        fmt::format("gnuplot -e 'set terminal {}' > /dev/null 2>&1 < /dev/null", term);
-    return std::system(cmd.c_str()) == 0;
-  };
-  if (output.extension() == ".png") {
-    if (has_terminal("pngcairo")) {
-      rep.terminal = "pngcairo";
-    } else if (has_terminal("png")) {
-      rep.terminal = "png";
-    } else {
-      rep.terminal = "svg";
-      rep.output.replace_extension(".svg");
-      rep.message = "no PNG terminal in gnuplot: wrote SVG instead";
-    }
-  } else {
-    rep.terminal = "svg";
-  }
+std::string simulation_plot_script(const std::string& csv,
+                                   const std::string& output,
+                                   const std::string& terminal,
+                                   Eigen::Index n,
+                                   double y_wall) {
   // Columns of write_csv: 1 t, 2 delay, 3.. qm, qs, dqm, dqs (n each), then xm ym xs ys,
   // fhx fhy fwx fwy, τm, τs, e_norm.
   const Eigen::Index c_qm = 3, c_qs = 3 + n, c_tip = 3 + 4 * n, c_f = c_tip + 4;
@@ -357,18 +339,18 @@ PlotReport plot_simulation(const std::filesystem::path& csv,
   std::string plot_q = "plot ";
   for (Eigen::Index j = 0; j < n; ++j) {
     plot_q += fmt::format(
-        "{}'{}' using 1:{} with lines title 'qm{}', '' using 1:{} with lines "
+        "{}{} using 1:{} with lines title 'qm{}', '' using 1:{} with lines "
         "dashtype 2 title 'qs{}'",
         j ? ", " : "",
-        csv.string(),
+        csv,
         c_qm + j,
         j + 1,
         c_qs + j,
         j + 1);
   }
-  const std::string script = fmt::format(
+  return fmt::format(
       "set terminal {term} size 1000,1000\n"
-      "set output '{out}'\n"
+      "set output {out}\n"
       "set datafile separator ','\n"
       "set key autotitle columnhead\n"
       "set grid\n"
@@ -377,32 +359,25 @@ PlotReport plot_simulation(const std::filesystem::path& csv,
       "set ylabel 'joint angle [rad]'\n"
       "{plot_q}\n"
       "set ylabel 'error [rad] / height [m]'\n"
-      "plot '{csv}' using 1:{ce} with lines title '|qm - qs|', '' using 1:{ym} with lines title "
+      "plot {csv} using 1:{ce} with lines title '|qm - qs|', '' using 1:{ym} with lines title "
       "'master tip y', '' using 1:{ys} with lines title 'slave tip y', {wall} with lines dashtype "
       "3 "
       "title 'wall'\n"
       "set ylabel 'force [N]'\n"
       "set xlabel 't [s]'\n"
-      "plot '{csv}' using 1:{fh} with lines title 'human f_y (master)', '' using 1:{fw} with lines "
+      "plot {csv} using 1:{fh} with lines title 'human f_y (master)', '' using 1:{fw} with lines "
       "title 'wall f_y (slave)'\n"
       "unset multiplot\n",
-      fmt::arg("term", rep.terminal),
-      fmt::arg("out", rep.output.string()),
+      fmt::arg("term", terminal),
+      fmt::arg("out", output),
       fmt::arg("plot_q", plot_q),
-      fmt::arg("csv", csv.string()),
+      fmt::arg("csv", csv),
       fmt::arg("ce", c_e),
       fmt::arg("ym", c_tip + 1),
       fmt::arg("ys", c_tip + 3),
       fmt::arg("wall", y_wall),
       fmt::arg("fh", c_f + 1),
       fmt::arg("fw", c_f + 3));
-  FILE* gp = popen("gnuplot", "w");
-  if (gp == nullptr) throw std::runtime_error("cannot start gnuplot");
-  std::fputs(script.c_str(), gp);
-  if (pclose(gp) != 0)
-    throw std::runtime_error(fmt::format("gnuplot failed writing {}", rep.output.string()));
-  rep.written = true;
-  return rep;
 }
 
 }  // namespace delaylmi::problems::teleoperation

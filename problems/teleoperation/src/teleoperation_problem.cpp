@@ -6,6 +6,7 @@
 #include <initializer_list>
 #include <optional>
 #include <sstream>
+#include <system_error>
 
 #include <Eigen/Eigenvalues>
 #include <fmt/core.h>
@@ -271,16 +272,56 @@ void SimulationSettings::validate(Eigen::Index n) const {
   }
   for (const auto& [v, key] :
        {std::pair{&qm0, "qm0"}, {&qs0, "qs0"}, {&dqm0, "dqm0"}, {&dqs0, "dqs0"}}) {
+    if (v->size() == 0) continue;  // no default (n != 2): only `simulate` needs them
     if (v->size() != n) {
-      throw Error(
-          fmt::format("simulation.{}: has {} entries, expected {} (one per joint){}",
-                      key,
-                      v->size(),
-                      n,
-                      v->size() == 0 ? "; initial positions have no default for n != 2" : ""));
+      throw Error(fmt::format(
+          "simulation.{}: has {} entries, expected {} (one per joint)", key, v->size(), n));
     }
     if (!v->allFinite()) throw Error(fmt::format("simulation.{}: has a non-finite entry", key));
   }
+  const SimulationSize size = simulation_size(*this, n);
+  if (!(size.bytes <= kMaxSimulationBytes)) {
+    // The longest duration (and the shortest step) that fits, at this step (duration).
+    const double per_step = size.bytes / size.steps;
+    const double max_steps = std::floor(kMaxSimulationBytes / per_step);
+    throw Error(fmt::format(
+        "simulation.duration = {:g} s at step = {:g} s is {:.3g} RK4 steps and {:.3g} samples, "
+        "≈ {:.3g} GB of delay history and samples; at most {:g} GB are allowed: use duration <= "
+        "{:.4g} s or step >= {:.3g} s (and sample_interval >= step)",
+        duration_seconds,
+        step_seconds,
+        size.steps,
+        size.samples,
+        size.bytes / 1e9,
+        kMaxSimulationBytes / 1e9,
+        max_steps * step_seconds,
+        duration_seconds / max_steps));
+  }
+}
+
+void SimulationSettings::require_initial_state(Eigen::Index n) const {
+  for (const auto& [v, key] :
+       {std::pair{&qm0, "qm0"}, {&qs0, "qs0"}, {&dqm0, "dqm0"}, {&dqs0, "dqs0"}}) {
+    if (v->size() != n) {
+      throw Error(fmt::format(
+          "simulation.{}: missing (the simulation needs {} initial values, one per joint; they "
+          "have defaults only for n = 2)",
+          key,
+          n));
+    }
+  }
+}
+
+SimulationSize simulation_size(const SimulationSettings& s, Eigen::Index n) {
+  SimulationSize z;
+  z.steps = std::round(s.duration_seconds / s.step_seconds);
+  const double every = std::max(1.0, std::round(s.sample_interval_seconds / s.step_seconds));
+  z.samples = std::floor(z.steps / every) + 2;
+  const auto dn = static_cast<double>(n);
+  // The history of both arms' positions at every step, and per sample t, the delay, six
+  // vectors of n (each with its heap block) and four 2-vectors.
+  z.bytes = 16 * dn * (z.steps + 1) + z.samples * (16 + 6 * (8 * dn + 32) + 4 * 16);
+  return z;
 }
 
 void TeleoperationProblem::validate() const {
@@ -428,6 +469,10 @@ TeleoperationProblem parse_teleoperation(std::string_view toml_text, std::string
 }
 
 TeleoperationProblem load_teleoperation(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw Error(fmt::format("{}: is a directory (expected a teleoperation .toml file)", path.string()));
+  }
   std::ifstream in(path);
   if (!in) {
     throw Error(fmt::format("{}: cannot open the teleoperation data file", path.string()));

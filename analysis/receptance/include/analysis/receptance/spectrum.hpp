@@ -32,6 +32,18 @@ struct SpectrumSettings {
   void validate(std::string_view where = "spectrum") const;
 };
 
+/// The order 2N(nodes + 1) of the collocated generator for N degrees of freedom, and the largest
+/// order delayed_spectrum() accepts: a dense 3000 × 3000 matrix is 72 MB and its eigenvalues take
+/// seconds; 2N(nodes + 1) grows past any memory long before more nodes help (60 suffice here).
+[[nodiscard]] inline double generator_order(Eigen::Index dofs, int nodes) {
+  return 2.0 * static_cast<double>(dofs) * (static_cast<double>(nodes) + 1);
+}
+inline constexpr int kMaxGeneratorOrder = 3000;
+/// The most collocation nodes within kMaxGeneratorOrder for N degrees of freedom.
+[[nodiscard]] inline int max_collocation_nodes(Eigen::Index dofs) {
+  return static_cast<int>(kMaxGeneratorOrder / (2 * dofs)) - 1;
+}
+
 /// One refined root.
 struct Root {
   std::complex<double> s;
@@ -66,7 +78,8 @@ std::complex<double> characteristic_function(const SecondOrderSystem& system,
                                              const Eigen::VectorXd& k,
                                              std::complex<double> s);
 
-/// The roots of det D in Re s > σ. Validates all inputs (InvalidInput). The spectrum never
+/// The roots of det D in Re s > σ. Validates all inputs (InvalidInput; also when a node count
+/// gives a generator of order above kMaxGeneratorOrder). The spectrum never
 /// drops a root silently: if the argument-principle count differs from the number found,
 /// `note` says so and count_verified() is false.
 Spectrum delayed_spectrum(const SecondOrderSystem& system,

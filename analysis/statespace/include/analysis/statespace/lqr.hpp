@@ -12,12 +12,15 @@
 
 #include <Eigen/Dense>
 
+#include "analysis/statespace/poles.hpp"
+
 namespace delaylmi::analysis::statespace {
 
 struct LqrResult {
   Eigen::MatrixXd K;                              // m × n
   Eigen::MatrixXd P;                              // n × n, symmetric, stabilising solution
   std::vector<std::complex<double>> closed_loop;  // eig(A − BK), sorted
+  std::vector<Eigenvalue> closed_loop_detail;     // the same with condition numbers
   /// ‖AᵀP + PA − PBR⁻¹BᵀP + Q‖_F / (‖AᵀP‖_F + ‖PA‖_F + ‖PBR⁻¹BᵀP‖_F + ‖Q‖_F), recomputed.
   double riccati_residual_rel = 0;
   double u11_condition = 1;  // cond₂(U₁₁): how well P is determined

@@ -16,6 +16,7 @@ namespace delaylmi::analysis::statespace {
 struct ObserverResult {
   Eigen::MatrixXd L;                              // n × p
   std::vector<std::complex<double>> error_poles;  // eig(A − LC), sorted
+  std::vector<Eigenvalue> error_pole_detail;      // the same with condition numbers
   double max_pole_error = 0;                      // placement only (0 for LQ)
   double riccati_residual_rel = 0;                // LQ only (0 for placement)
 };

@@ -22,12 +22,15 @@
 
 #include <Eigen/Dense>
 
+#include "analysis/statespace/poles.hpp"
+
 namespace delaylmi::analysis::statespace {
 
 struct PlacementResult {
   Eigen::MatrixXd K;                              // m × n, u = −K x
   std::vector<std::complex<double>> requested;    // sorted
   std::vector<std::complex<double>> closed_loop;  // eig(A − BK), sorted
+  std::vector<Eigenvalue> closed_loop_detail;     // the same with condition numbers
   double max_pole_error = 0;         // max |λ_req − λ_cl| / (1 + |λ_req|), matched
   double eigenvector_condition = 1;  // cond₂(X) (1 for the single-input method)
   std::string method;  // "hessenberg-ackermann", "knv0" or "direct (B square)"

@@ -48,7 +48,8 @@ struct ReceptanceProblem {
   analysis::receptance::OptimizerKind optimizer =
       analysis::receptance::OptimizerKind::kGeneticAlgorithm;
   bool compare = true;  // run all three optimisers
-  analysis::receptance::DesignSettings design;
+  analysis::receptance::DesignSettings design;  // design.target_ms: the default unless ms_given
+  bool ms_given = false;                          // design.Ms is in the file
   analysis::receptance::SpectrumSettings spectrum;
   analysis::receptance::FrequencyGrid report_grid{.step = 0.01};
   std::vector<std::vector<double>> check_gains;  // [check] k: extra gains to analyse

@@ -27,6 +27,11 @@ class TeleoperationDataError : public std::invalid_argument {
   explicit TeleoperationDataError(const std::string& message) : std::invalid_argument(message) {}
 };
 
+/// The largest link mass and length accepted: far beyond any arm, and small enough that the
+/// mass matrix (≈ n² m l²) and its eigenvalues stay well inside double precision.
+inline constexpr double kMaxLinkMass = 1e9;     // kg
+inline constexpr double kMaxLinkLength = 1e4;   // m
+
 /// Masses [kg] and lengths [m] of the links, both of size n ≥ 1.
 struct PlanarArm {
   Eigen::VectorXd masses;   // m_i: point mass at the end of link i
@@ -34,7 +39,7 @@ struct PlanarArm {
 
   [[nodiscard]] Eigen::Index dof() const { return masses.size(); }
   /// Throws TeleoperationDataError naming `name` (e.g. "master") unless the sizes agree, n ≥ 1
-  /// and every mass and length is finite and > 0.
+  /// and every mass is in (0, kMaxLinkMass] and every length in (0, kMaxLinkLength].
   void validate(std::string_view name) const;
 };
 

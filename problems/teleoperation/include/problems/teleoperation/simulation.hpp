@@ -58,21 +58,13 @@ void write_csv(const TimeSeries& series, std::ostream& out);
 /// Writes the CSV to `path`; throws std::runtime_error if it cannot.
 void write_csv(const TimeSeries& series, const std::filesystem::path& path);
 
-/// The result of `plot_simulation`.
-struct PlotReport {
-  bool written = false;
-  std::string terminal;  // "pngcairo", "png" or "svg"
-  std::filesystem::path output;
-  std::string message;  // why nothing was written, or a note (e.g. "pngcairo missing: svg")
-};
-/// Plots the CSV written by `write_csv` for an n-joint problem with gnuplot: joint positions,
-/// position error ‖qm − qs‖ with the tip heights, and the forces. A .png output uses pngcairo
-/// (or gnuplot's png terminal); if neither exists the plot goes to the same name with .svg. If
-/// gnuplot is not installed nothing is written and `message` says so. Throws
-/// std::runtime_error if gnuplot runs but fails.
-PlotReport plot_simulation(const std::filesystem::path& csv,
-                           const std::filesystem::path& output,
-                           Eigen::Index n,
-                           double y_wall);
+/// The gnuplot script that plots the CSV of `write_csv` for an n-joint problem: joint positions,
+/// position error ‖qm − qs‖ with the tip heights, and the forces. `csv` and `output` are gnuplot
+/// string literals (quoted); `terminal` is e.g. "pngcairo" or "svg".
+std::string simulation_plot_script(const std::string& csv,
+                                   const std::string& output,
+                                   const std::string& terminal,
+                                   Eigen::Index n,
+                                   double y_wall);
 
 }  // namespace delaylmi::problems::teleoperation

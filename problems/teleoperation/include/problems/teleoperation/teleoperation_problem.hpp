@@ -53,9 +53,25 @@ struct SimulationSettings {
 
   /// Throws TeleoperationDataError naming the key unless every value is finite, step,
   /// duration, sample_interval, delay_period > 0, Dmax, wall_stiffness ≥ 0,
-  /// force_start ≤ force_end, and the initial conditions have n entries.
+  /// force_start ≤ force_end, the initial conditions given have n entries, and the run fits
+  /// in kMaxSimulationBytes (the message gives the duration and step that fit).
   void validate(Eigen::Index n) const;
+  /// Throws TeleoperationDataError naming the first of qm0, qs0, dqm0, dqs0 without n entries
+  /// (positions have defaults only for n = 2; the analyses do not need them).
+  void require_initial_state(Eigen::Index n) const;
 };
+
+/// The size of a simulation run, computed before any allocation.
+struct SimulationSize {
+  double steps = 0;    // RK4 steps
+  double samples = 0;  // stored samples
+  double bytes = 0;    // memory of the delay history and the samples (estimate)
+};
+SimulationSize simulation_size(const SimulationSettings& s, Eigen::Index n);
+
+/// The memory a simulation may take (delay history and samples): 1 GB, ≈ 3e7 RK4 steps of the
+/// 2-joint case (the paper's 40 s at h = 2e-4 s take 2e5 steps and 8 MB).
+inline constexpr double kMaxSimulationBytes = 1e9;
 
 /// Everything the analysis and the simulation need.
 struct TeleoperationProblem {
