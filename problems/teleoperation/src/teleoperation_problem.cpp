@@ -281,21 +281,20 @@ void SimulationSettings::validate(Eigen::Index n) const {
   }
   const SimulationSize size = simulation_size(*this, n);
   if (!(size.bytes <= kMaxSimulationBytes)) {
-    // The longest duration (and the shortest step) that fits, at this step (duration).
-    const double per_step = size.bytes / size.steps;
-    const double max_steps = std::floor(kMaxSimulationBytes / per_step);
+    // The memory grows linearly with the duration: the longest one that fits at this step.
+    const double max_duration = duration_seconds * kMaxSimulationBytes / size.bytes;
     throw Error(fmt::format(
-        "simulation.duration = {:g} s at step = {:g} s is {:.3g} RK4 steps and {:.3g} samples, "
-        "≈ {:.3g} GB of delay history and samples; at most {:g} GB are allowed: use duration <= "
-        "{:.4g} s or step >= {:.3g} s (and sample_interval >= step)",
+        "simulation.duration = {:g} s at step = {:g} s and sample_interval = {:g} s is {:.3g} RK4 "
+        "steps and {:.3g} samples, ≈ {:.3g} GB of delay history and samples; at most {:g} GB are "
+        "allowed: use duration <= {:.4g} s, or a longer step or sample_interval",
         duration_seconds,
         step_seconds,
+        sample_interval_seconds,
         size.steps,
         size.samples,
         size.bytes / 1e9,
         kMaxSimulationBytes / 1e9,
-        max_steps * step_seconds,
-        duration_seconds / max_steps));
+        max_duration));
   }
 }
 
