@@ -35,11 +35,11 @@ bool pole_less(Complex a, Complex b) {
   return a.imag() < b.imag();
 }
 
+#ifdef EIGEN_USE_BLAS
+
 double inverse_or_inf(double rcond) {
   return rcond > 0 ? std::max(1.0, 1 / rcond) : std::numeric_limits<double>::infinity();
 }
-
-#ifdef EIGEN_USE_BLAS
 
 std::vector<Eigenvalue> compute(const Eigen::MatrixXd& M) {
   if (M.rows() > std::numeric_limits<int>::max() / 4) {
