@@ -32,7 +32,6 @@ json to_json(const Eigen::VectorXd& v) {
   return std::vector<double>(v.data(), v.data() + v.size());
 }
 
-
 GainReport analyse(const std::string& label,
                    const Eigen::VectorXd& k,
                    const rc::Receptance& rec,

@@ -26,9 +26,9 @@
 #include "analysis/receptance/loop_gain.hpp"
 #include "analysis/receptance/spectrum.hpp"
 #include "commands/commands.hpp"
+#include "commands/gain_report.hpp"
 #include "commands/json_file.hpp"
 #include "lmi/solve.hpp"
-#include "commands/gain_report.hpp"
 #include "problems/flexarm/receptance_problem.hpp"
 
 namespace delaylmi::cli {

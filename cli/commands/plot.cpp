@@ -1,7 +1,5 @@
 #include "commands/plot.hpp"
 
-#include <sys/wait.h>
-
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
@@ -11,6 +9,7 @@
 #include <system_error>
 
 #include <fmt/core.h>
+#include <sys/wait.h>
 
 namespace delaylmi::cli {
 namespace {
@@ -31,8 +30,8 @@ int shell(const std::string& command) {
 }
 
 bool gnuplot_has_terminal(const char* terminal) {
-  return shell(fmt::format("gnuplot -e 'set terminal {}' > /dev/null 2>&1 < /dev/null", terminal)) ==
-         0;
+  return shell(fmt::format("gnuplot -e 'set terminal {}' > /dev/null 2>&1 < /dev/null",
+                           terminal)) == 0;
 }
 
 // A private directory under the system's temporary directory, removed by the destructor.
@@ -41,9 +40,8 @@ class TemporaryDirectory {
   TemporaryDirectory() {
     std::string pattern = (fs::temp_directory_path() / "delaylmi-plot-XXXXXX").string();
     if (::mkdtemp(pattern.data()) == nullptr) {
-      throw std::runtime_error(
-          fmt::format("cannot create a temporary directory for the plot data ({})",
-                      std::strerror(errno)));
+      throw std::runtime_error(fmt::format(
+          "cannot create a temporary directory for the plot data ({})", std::strerror(errno)));
     }
     path_ = pattern;
   }
@@ -124,8 +122,9 @@ PlotResult run_gnuplot(const std::vector<PlotData>& data,
   const std::string text = script(dir);
   write_file(gp, [&](std::ostream& out) { out << text; });
   const fs::path log = dir / "gnuplot.log";
-  const int rc = shell(fmt::format(
-      "gnuplot {} > /dev/null 2> {} < /dev/null", shell_quote(gp.string()), shell_quote(log.string())));
+  const int rc = shell(fmt::format("gnuplot {} > /dev/null 2> {} < /dev/null",
+                                   shell_quote(gp.string()),
+                                   shell_quote(log.string())));
   PlotResult r;
   if (rc == 0) {
     r.outcome = PlotOutcome::kWritten;
@@ -155,7 +154,8 @@ CLI::Option* add_plot_data_option(CLI::App* cmd, std::string& dir) {
       ->check(CLI::Validator(
           [](std::string& p) -> std::string {
             std::error_code ec;
-            if (fs::exists(p, ec) && !fs::is_directory(p, ec)) return "exists and is not a directory";
+            if (fs::exists(p, ec) && !fs::is_directory(p, ec))
+              return "exists and is not a directory";
             return {};
           },
           "DIR",

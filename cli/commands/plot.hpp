@@ -29,8 +29,8 @@ enum class PlotOutcome {
 
 struct PlotResult {
   PlotOutcome outcome = PlotOutcome::kGnuplotFailed;
-  std::string message;              // why nothing was written (empty for kWritten)
-  std::filesystem::path data_dir;   // where the data and plot.gp were kept; empty if not kept
+  std::string message;             // why nothing was written (empty for kWritten)
+  std::filesystem::path data_dir;  // where the data and plot.gp were kept; empty if not kept
 };
 
 /// The gnuplot terminal for an output file: pngcairo (or png) for ".png", else svg. If gnuplot

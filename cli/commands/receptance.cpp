@@ -25,8 +25,8 @@
 #include "analysis/receptance/robust_design.hpp"
 #include "analysis/receptance/spectrum.hpp"
 #include "commands/commands.hpp"
-#include "commands/json_file.hpp"
 #include "commands/gain_report.hpp"
+#include "commands/json_file.hpp"
 #include "commands/plot.hpp"
 #include "problems/flexarm/receptance_problem.hpp"
 
@@ -67,8 +67,8 @@ std::string write_plots(const std::filesystem::path& dir,
         "set title 'Nyquist curves of L(jw){}'\nset xrange [-2.5:1.5]\nset yrange [-2:2]\n",
         target_ms ? fmt::format(" and the Ms = {} circle", *target_ms) : std::string());
     gp += "set parametric\nset trange [0:2*pi]\nplot ";
-    gp += target_ms ? fmt::format(
-                          "-1 + cos(t)/{0}, sin(t)/{0} title 'Ms circle' lw 2 lc rgb 'red'", *target_ms)
+    gp += target_ms ? fmt::format("-1 + cos(t)/{0}, sin(t)/{0} title 'Ms circle' lw 2 lc rgb 'red'",
+                                  *target_ms)
                     : std::string("-1 + 0*t, 0*t title '-1' with points pt 2");
     for (std::size_t i = 0; i < gains.size(); ++i) {
       gp += fmt::format(", {} using 1:2 with lines title '{}'",
@@ -90,11 +90,15 @@ std::string write_plots(const std::filesystem::path& dir,
     return gp + "\n";
   };
   const PlotResult r = run_gnuplot(data, script, plot_data);
-  const std::string kept =
-      r.data_dir.empty() ? std::string() : fmt::format(" (data and plot.gp in {})", r.data_dir.string());
-  if (r.outcome != PlotOutcome::kWritten) return fmt::format("plots skipped: {}{}", r.message, kept);
-  return fmt::format(
-      "plots written: {}, {}{}", (dir / "nyquist.svg").string(), (dir / "roots.svg").string(), kept);
+  const std::string kept = r.data_dir.empty()
+                               ? std::string()
+                               : fmt::format(" (data and plot.gp in {})", r.data_dir.string());
+  if (r.outcome != PlotOutcome::kWritten)
+    return fmt::format("plots skipped: {}{}", r.message, kept);
+  return fmt::format("plots written: {}, {}{}",
+                     (dir / "nyquist.svg").string(),
+                     (dir / "roots.svg").string(),
+                     kept);
 }
 
 int run(const std::string& file,

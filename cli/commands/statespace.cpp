@@ -6,6 +6,8 @@
 //   [observer]  poles = [[re, im], ...]  or  Q = ..., R = ...
 //   [simulate]  x0 = [...], t_final = 10.0, sample_time = 0.01   (for --plot)
 // Unknown keys and tables are errors (a misspelt [observer] would silently skip the design).
+#include "commands/statespace.hpp"
+
 #include <cmath>
 #include <complex>
 #include <cstdio>
@@ -13,8 +15,8 @@
 #include <fstream>
 #include <initializer_list>
 #include <limits>
-#include <new>
 #include <memory>
+#include <new>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -37,7 +39,6 @@
 #include "commands/commands.hpp"
 #include "commands/json_file.hpp"
 #include "commands/plot.hpp"
-#include "commands/statespace.hpp"
 
 namespace delaylmi::cli {
 namespace {
@@ -90,7 +91,9 @@ nlohmann::json number_or_inf(double v) {
 }
 
 // The sensitivity of computed poles, for JSON: condition numbers and error bounds, in order.
-void add_conditions(nlohmann::json& j, const std::string& prefix, const std::vector<ss::Eigenvalue>& e) {
+void add_conditions(nlohmann::json& j,
+                    const std::string& prefix,
+                    const std::vector<ss::Eigenvalue>& e) {
   nlohmann::json cond = nlohmann::json::array(), bound = nlohmann::json::array();
   bool ill = false;
   for (const auto& x : e) {
@@ -312,10 +315,9 @@ void analyse(const Options& o, const Model& m, nlohmann::json& j, std::string& s
         m.observer_poles
             ? ss::place_observer(s.A, s.C, *m.observer_poles)
             : ss::lq_observer(s.A, s.C, m.observer_weights->first, m.observer_weights->second);
-    j["observer"] = {
-        {"L", to_json(ob.L)},
-        {"error_poles", to_json(ob.error_poles)},
-        {"method", m.observer_poles ? "place(A', C', poles)'" : "lqr(A', C', Q, R)'"}};
+    j["observer"] = {{"L", to_json(ob.L)},
+                     {"error_poles", to_json(ob.error_poles)},
+                     {"method", m.observer_poles ? "place(A', C', poles)'" : "lqr(A', C', Q, R)'"}};
     add_conditions(j["observer"], "error_pole", ob.error_pole_detail);
     L = ob.L;
     if (!o.quiet) {
@@ -330,7 +332,8 @@ void analyse(const Options& o, const Model& m, nlohmann::json& j, std::string& s
     j["observer_closed_loop"] = {{"controller", k_from}, {"poles", to_json(ss::values(cl))}};
     add_conditions(j["observer_closed_loop"], "pole", cl);
     if (!o.quiet) {
-      fmt::print("controller ({}) + observer, 2n closed loop: {}\n", k_from, fmt_poles(ss::values(cl)));
+      fmt::print(
+          "controller ({}) + observer, 2n closed loop: {}\n", k_from, fmt_poles(ss::values(cl)));
       print_ill_conditioned(cl);
     }
   }
@@ -351,8 +354,9 @@ void analyse(const Options& o, const Model& m, nlohmann::json& j, std::string& s
     if (!o.quiet) {
       fmt::print("plot written to {}{}\n",
                  o.plot,
-                 r.data_dir.empty() ? std::string()
-                                    : fmt::format(" (data and plot.gp in {})", r.data_dir.string()));
+                 r.data_dir.empty()
+                     ? std::string()
+                     : fmt::format(" (data and plot.gp in {})", r.data_dir.string()));
     }
   }
 }

@@ -28,7 +28,8 @@ constexpr double kMaxEntry = 1e150;
 
 // A finite number of moderate magnitude, or an error naming the entry.
 double entry(const std::string& where, std::optional<double> v, const std::string& which) {
-  if (!v || !std::isfinite(*v)) throw ModelFileError(where + ": " + which + " is not a finite number");
+  if (!v || !std::isfinite(*v))
+    throw ModelFileError(where + ": " + which + " is not a finite number");
   if (!(std::abs(*v) <= kMaxEntry)) {
     throw ModelFileError(fmt::format(
         "{}: {} = {:g} is too large in magnitude (at most {:g}: products of such entries "
@@ -52,18 +53,27 @@ void reject_unknown(const std::string& file,
     if (ok) continue;
     std::string list;
     for (const auto name : known) list += (list.empty() ? "" : ", ") + std::string(name);
-    throw ModelFileError(
-        table.empty()
-            ? fmt::format("{}:{}:{}: unknown key or table '{}' (expected {})",
-                          file, v.source().begin.line, v.source().begin.column, k.str(), list)
-            : fmt::format("{}:{}:{}: unknown key '{}' in [{}] (expected {})",
-                          file, v.source().begin.line, v.source().begin.column, k.str(), table,
-                          list));
+    throw ModelFileError(table.empty()
+                             ? fmt::format("{}:{}:{}: unknown key or table '{}' (expected {})",
+                                           file,
+                                           v.source().begin.line,
+                                           v.source().begin.column,
+                                           k.str(),
+                                           list)
+                             : fmt::format("{}:{}:{}: unknown key '{}' in [{}] (expected {})",
+                                           file,
+                                           v.source().begin.line,
+                                           v.source().begin.column,
+                                           k.str(),
+                                           table,
+                                           list));
   }
 }
 
 // [name] as a table (nullptr if absent); an error if the key is not a table.
-const toml::table* table_of(const std::string& file, const toml::table& root, std::string_view name) {
+const toml::table* table_of(const std::string& file,
+                            const toml::table& root,
+                            std::string_view name) {
   const toml::node* n = root.get(name);
   if (n == nullptr) return nullptr;
   if (const toml::table* t = n->as_table()) return t;
@@ -100,8 +110,8 @@ Eigen::MatrixXd read_matrix(const std::string& file,
           "{}: row {} has {} entries, row 1 has {}", at(file, n, key), i + 1, r->size(), M.cols()));
     }
     for (std::size_t j = 0; j < r->size(); ++j) {
-      M(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
-          entry(at(file, n, key), (*r)[j].value<double>(), fmt::format("entry ({},{})", i + 1, j + 1));
+      M(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = entry(
+          at(file, n, key), (*r)[j].value<double>(), fmt::format("entry ({},{})", i + 1, j + 1));
     }
   }
   return M;
@@ -120,8 +130,10 @@ std::vector<Complex> read_poles(const std::string& file,
       throw ModelFileError(fmt::format(
           "{}: entry {} is not a pair [re, im] of finite numbers", at(file, n, key), i + 1));
     }
-    const double re = entry(at(file, n, key), (*p)[0].value<double>(), fmt::format("entry {} re", i + 1));
-    const double im = entry(at(file, n, key), (*p)[1].value<double>(), fmt::format("entry {} im", i + 1));
+    const double re =
+        entry(at(file, n, key), (*p)[0].value<double>(), fmt::format("entry {} re", i + 1));
+    const double im =
+        entry(at(file, n, key), (*p)[1].value<double>(), fmt::format("entry {} im", i + 1));
     out.emplace_back(re, im);
   }
   return out;
@@ -209,7 +221,8 @@ Model load_model(const std::string& file) {
     reject_unknown(file, *t, "observer", {"poles", "Q", "R"});
     if (const toml::node* p = t->get("poles")) {
       if (t->get("Q") != nullptr || t->get("R") != nullptr)
-        throw ModelFileError(fmt::format("{}: [observer] give either 'poles' or 'Q' and 'R'", file));
+        throw ModelFileError(
+            fmt::format("{}: [observer] give either 'poles' or 'Q' and 'R'", file));
       m.observer_poles = read_poles(file, *p, "observer.poles");
     } else if (t->get("Q") != nullptr || t->get("R") != nullptr) {
       m.observer_weights.emplace(

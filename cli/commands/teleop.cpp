@@ -100,7 +100,6 @@ Loaded load(const Common& c) {
   return l;
 }
 
-
 nlohmann::json opt(const std::optional<double>& v) {
   return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
 }

@@ -46,13 +46,18 @@ int run_simulate(const SimulateOptions& o) {
   tp::TeleoperationProblem p;
   try {
     p = o.file.empty() ? tp::paper_teleoperation() : tp::load_teleoperation(o.file);
-    if (o.duration) {
-      p.simulation.duration_seconds = *o.duration;
-      p.simulation.validate(p.dof());
-    }
   } catch (const std::invalid_argument& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return kExitInvalidInput;
+  }
+  if (o.duration) {
+    p.simulation.duration_seconds = *o.duration;
+    try {
+      p.simulation.validate(p.dof());
+    } catch (const std::invalid_argument& e) {
+      fmt::print(stderr, "error: --duration {:g}: {}\n", *o.duration, e.what());
+      return kExitInvalidInput;
+    }
   }
   const tp::SimulationSettings& s = p.simulation;
   nlohmann::json j;

@@ -72,9 +72,9 @@ TEST_F(Regression29CliTest, TeleopSimulateTooLongIsRefusedWithWhatFits) {
 TEST_F(Regression29CliTest, StatespaceSimulationSampleCountIsBounded) {
   // Before: 1e7 samples took 1.9 GB (exit 0); 1e18 ended in "vector::reserve" (exit 1).
   for (const char* t_final : {"1e5", "1e16"}) {
-    const fs::path f = write("sim.toml",
-                             std::string(kSmallModel) + "[simulate]\nt_final = " + t_final +
-                                 "\nsample_time = 0.01\n");
+    const fs::path f = write(
+        "sim.toml",
+        std::string(kSmallModel) + "[simulate]\nt_final = " + t_final + "\nsample_time = 0.01\n");
     EXPECT_EQ(run("statespace " + quoted(f) + " --quiet"), 2) << t_final;
     EXPECT_THAT(err(), HasSubstr("sample_time >="));
   }
@@ -128,8 +128,8 @@ TEST_F(Regression29CliTest, DirectoryGivenAsFileIsNamed) {
   // Before: "missing key 'A'", "missing table [master]", "[plant] / [receptance]".
   const fs::path d = dir_ / "a_directory.toml";
   fs::create_directories(d);
-  for (const std::string command : {"statespace", "teleop max-delay", "teleop doa", "receptance",
-                                    "place"}) {
+  for (const std::string command :
+       {"statespace", "teleop max-delay", "teleop doa", "receptance", "place"}) {
     EXPECT_EQ(run(command + " " + quoted(d)), 2) << command;
     EXPECT_THAT(err(), HasSubstr("directory")) << command;
   }

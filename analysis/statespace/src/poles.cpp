@@ -16,12 +16,33 @@
 #ifdef EIGEN_USE_BLAS
 // LAPACK (OpenBLAS): the balanced nonsymmetric eigensolver with reciprocal condition numbers
 // (gfortran ABI: the lengths of the four character arguments).
-extern "C" void dgeevx_(const char* balanc, const char* jobvl, const char* jobvr, const char* sense,
-                        const int* n, double* a, const int* lda, double* wr, double* wi, double* vl,
-                        const int* ldvl, double* vr, const int* ldvr, int* ilo, int* ihi,
-                        double* scale, double* abnrm, double* rconde, double* rcondv, double* work,
-                        const int* lwork, int* iwork, int* info, std::size_t balanc_len,
-                        std::size_t jobvl_len, std::size_t jobvr_len, std::size_t sense_len);
+extern "C" void dgeevx_(const char* balanc,
+                        const char* jobvl,
+                        const char* jobvr,
+                        const char* sense,
+                        const int* n,
+                        double* a,
+                        const int* lda,
+                        double* wr,
+                        double* wi,
+                        double* vl,
+                        const int* ldvl,
+                        double* vr,
+                        const int* ldvr,
+                        int* ilo,
+                        int* ihi,
+                        double* scale,
+                        double* abnrm,
+                        double* rconde,
+                        double* rcondv,
+                        double* work,
+                        const int* lwork,
+                        int* iwork,
+                        int* info,
+                        std::size_t balanc_len,
+                        std::size_t jobvl_len,
+                        std::size_t jobvr_len,
+                        std::size_t sense_len);
 #endif
 
 namespace delaylmi::analysis::statespace {
@@ -54,9 +75,33 @@ std::vector<Eigenvalue> compute(const Eigen::MatrixXd& M) {
   int ilo = 0, ihi = 0, info = 0, lwork = -1;
   double abnrm = 0, query = 0;
   const auto call = [&](double* work) {
-    dgeevx_("B", "V", "V", "E", &n, a.data(), &n, wr.data(), wi.data(), vl.data(), &n, vr.data(),
-            &n, &ilo, &ihi, scale.data(), &abnrm, rconde.data(), rcondv.data(), work, &lwork,
-            iwork.data(), &info, 1, 1, 1, 1);
+    dgeevx_("B",
+            "V",
+            "V",
+            "E",
+            &n,
+            a.data(),
+            &n,
+            wr.data(),
+            wi.data(),
+            vl.data(),
+            &n,
+            vr.data(),
+            &n,
+            &ilo,
+            &ihi,
+            scale.data(),
+            &abnrm,
+            rconde.data(),
+            rcondv.data(),
+            work,
+            &lwork,
+            iwork.data(),
+            &info,
+            1,
+            1,
+            1,
+            1);
   };
   call(&query);
   lwork = std::max(1, static_cast<int>(query));
@@ -123,8 +168,8 @@ std::vector<Eigenvalue> compute(const Eigen::MatrixXd& M) {
     auto& e = out[static_cast<std::size_t>(j)];
     e.value = es.eigenvalues()(j);
     // Row j of V⁻¹ is yⱼᴴ scaled so that yⱼᴴxⱼ = 1: κ = ‖xⱼ‖‖yⱼ‖ / |yⱼᴴxⱼ| = ‖row j‖.
-    e.condition = invertible ? std::max(1.0, W.row(j).norm())
-                             : std::numeric_limits<double>::infinity();
+    e.condition =
+        invertible ? std::max(1.0, W.row(j).norm()) : std::numeric_limits<double>::infinity();
     e.error_bound = kEps * norm * e.condition;
   }
   return out;

@@ -8,7 +8,6 @@
 #include <fmt/core.h>
 
 #include "analysis/statespace/error.hpp"
-
 #include "analysis/statespace/poles.hpp"
 #include "analysis/statespace/state_space.hpp"
 

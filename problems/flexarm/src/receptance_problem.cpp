@@ -172,7 +172,8 @@ ReceptanceProblem parse_receptance_problem(std::string_view toml_text,
   p.delays.validate(fmt::format("{}: feedback", source));
 
   const View de = top["design"];
-  if (!de.is_table()) r.fail("design", "missing: give at least the poles (and Ms for a robust design)");
+  if (!de.is_table())
+    r.fail("design", "missing: give at least the poles (and Ms for a robust design)");
   reject_unknown(r,
                  *de.as_table(),
                  "design.",
@@ -354,7 +355,8 @@ ReceptanceProblem parse_receptance_problem(std::string_view toml_text,
 ReceptanceProblem load_receptance_problem(const std::filesystem::path& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))
-    throw InvalidInput(fmt::format("{}: is a directory (expected a .toml problem file)", path.string()));
+    throw InvalidInput(
+        fmt::format("{}: is a directory (expected a .toml problem file)", path.string()));
   std::ifstream in(path);
   if (!in) throw InvalidInput(fmt::format("{}: cannot open the file", path.string()));
   std::stringstream ss;

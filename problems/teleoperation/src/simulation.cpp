@@ -224,10 +224,9 @@ SimulationResult simulate(const TeleoperationProblem& problem) {
   const double h = s.step_seconds;
   const auto steps = static_cast<long>(std::llround(s.duration_seconds / h));
   // (the ratio is capped: a sample interval beyond the duration stores the ends only)
-  const long every = std::max(
-      1L,
-      static_cast<long>(std::llround(
-          std::min(s.sample_interval_seconds / h, static_cast<double>(steps) + 1))));
+  const long every = std::max(1L,
+                              static_cast<long>(std::llround(std::min(
+                                  s.sample_interval_seconds / h, static_cast<double>(steps) + 1))));
 
   ClosedLoop loop(problem);
   History hist_m(n, steps, h), hist_s(n, steps, h);

@@ -470,7 +470,8 @@ TeleoperationProblem parse_teleoperation(std::string_view toml_text, std::string
 TeleoperationProblem load_teleoperation(const std::filesystem::path& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) {
-    throw Error(fmt::format("{}: is a directory (expected a teleoperation .toml file)", path.string()));
+    throw Error(
+        fmt::format("{}: is a directory (expected a teleoperation .toml file)", path.string()));
   }
   std::ifstream in(path);
   if (!in) {

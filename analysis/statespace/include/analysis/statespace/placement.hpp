@@ -33,7 +33,7 @@ struct PlacementResult {
   std::vector<Eigenvalue> closed_loop_detail;     // the same with condition numbers
   double max_pole_error = 0;         // max |λ_req − λ_cl| / (1 + |λ_req|), matched
   double eigenvector_condition = 1;  // cond₂(X) (1 for the single-input method)
-  std::string method;  // "hessenberg-ackermann", "knv0" or "direct (B square)"
+  std::string method;                // "hessenberg-ackermann", "knv0" or "direct (B square)"
   int sweeps = 0;                    // KNV sweeps run (0 for single input)
 };
 

@@ -26,8 +26,8 @@ namespace delaylmi::problems::flexarm {
 /// The `[placement]` table, read by `delaylmi place` (the LMI design of
 /// belotti_lmi_placement.md). Orders are Legendre orders (N1, N2) per delay segment.
 struct PlacementSettings {
-  std::string method = "lmi";                 // the only method
-  std::optional<std::array<int, 2>> orders;   // nullopt ("auto"): the spec's §6.3 rule
+  std::string method = "lmi";                // the only method
+  std::optional<std::array<int, 2>> orders;  // nullopt ("auto"): the spec's §6.3 rule
   std::optional<std::array<int, 2>> sharpen = std::array<int, 2>{2, 1};  // false: none
   int max_iterations = 100;
   double wall_seconds = 600;
@@ -47,9 +47,9 @@ struct ReceptanceProblem {
   std::vector<std::complex<double>> poles;
   analysis::receptance::OptimizerKind optimizer =
       analysis::receptance::OptimizerKind::kGeneticAlgorithm;
-  bool compare = true;  // run all three optimisers
+  bool compare = true;                          // run all three optimisers
   analysis::receptance::DesignSettings design;  // design.target_ms: the default unless ms_given
-  bool ms_given = false;                          // design.Ms is in the file
+  bool ms_given = false;                        // design.Ms is in the file
   analysis::receptance::SpectrumSettings spectrum;
   analysis::receptance::FrequencyGrid report_grid{.step = 0.01};
   std::vector<std::vector<double>> check_gains;  // [check] k: extra gains to analyse

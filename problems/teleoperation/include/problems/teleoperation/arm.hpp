@@ -29,8 +29,8 @@ class TeleoperationDataError : public std::invalid_argument {
 
 /// The largest link mass and length accepted: far beyond any arm, and small enough that the
 /// mass matrix (≈ n² m l²) and its eigenvalues stay well inside double precision.
-inline constexpr double kMaxLinkMass = 1e9;     // kg
-inline constexpr double kMaxLinkLength = 1e4;   // m
+inline constexpr double kMaxLinkMass = 1e9;    // kg
+inline constexpr double kMaxLinkLength = 1e4;  // m
 
 /// Masses [kg] and lengths [m] of the links, both of size n ≥ 1.
 struct PlanarArm {
