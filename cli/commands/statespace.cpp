@@ -395,7 +395,7 @@ void register_statespace(CLI::App& app) {
   add_json_option(cmd, opts->json, "the results");
   cmd->add_option(
       "--plot", opts->plot, "Plot the initial-condition response to this .svg or .png (gnuplot)");
-  add_plot_data_option(cmd, opts->plot_data);
+  add_plot_data_option(cmd, opts->plot_data)->needs(cmd->get_option("--plot"));
   cmd->add_flag("--quiet", opts->quiet, "Print nothing but errors (and --json -)");
   cmd->callback([opts] {
     const int code = run(*opts);

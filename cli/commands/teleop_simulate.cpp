@@ -200,7 +200,7 @@ void add_teleop_simulate(CLI::App& teleop) {
   cmd->add_option("--csv", opts->csv, "Write the time series as CSV to this file");
   cmd->add_option(
       "--plot", opts->plot, "Plot positions, error and forces to this .png or .svg (gnuplot)");
-  add_plot_data_option(cmd, opts->plot_data);
+  add_plot_data_option(cmd, opts->plot_data)->needs(cmd->get_option("--plot"));
   add_json_option(cmd, opts->json, "the summary");
   cmd->add_flag("--quiet", opts->quiet, "Print nothing but errors (and --json -)");
   cmd->callback([opts] {
