@@ -14,6 +14,7 @@
 
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
+#include <sdp/definiteness.hpp>
 
 #include <analysis/delay/teleoperation_lk.hpp>
 #include <problems/teleoperation/lmi_data.hpp>
@@ -47,6 +48,7 @@ struct Common {
   bool independent_vertices = false;
   bool no_margin_on_X = false;
   std::string solver = "delaylmi";
+  std::string verdict = "proved";
   std::string json;
   bool quiet = false;
 };
@@ -69,6 +71,11 @@ void add_common(CLI::App* cmd, Common& c) {
   cmd->add_flag("--no-margin-on-X", c.no_margin_on_X, "impose X1, X2 ⪰ 0 without the margin");
   cmd->add_option("--solver", c.solver, "delaylmi (default), csdp or sdpa")
       ->check(CLI::IsMember({"delaylmi", "csdp", "sdpa"}));
+  cmd->add_option("--verdict",
+                  c.verdict,
+                  "what decides a delay: proved (default; exact statements about the matrices "
+                  "at the returned point) or numeric (λmin in double precision)")
+      ->check(CLI::IsMember({"proved", "numeric"}));
   add_json_option(cmd, c.json, "the results");
   cmd->add_flag("--quiet", c.quiet, "Print nothing but errors (and --json -)");
 }
@@ -97,6 +104,7 @@ Loaded load(const Common& c) {
   l.options.include_lmi9 = !c.no_lmi9;
   l.options.independent_vertices = c.independent_vertices;
   l.options.solve.backend = lmi::parse_backend(c.solver);
+  l.options.decide_on = c.verdict == "numeric" ? dl::Evidence::kNumeric : dl::Evidence::kProved;
   return l;
 }
 
@@ -110,7 +118,11 @@ nlohmann::json checks_json(const std::vector<lmi::ConstraintCheck>& checks) {
     a.push_back({{"name", c.name},
                  {"size", c.size},
                  {"min_eigenvalue", c.min_eigenvalue},
-                 {"satisfied", c.satisfied}});
+                 {"satisfied", c.satisfied},
+                 {"proof", sdp::to_string(c.proof)},
+                 {"proved_lower_bound",
+                  c.proof == sdp::Verdict::kProved ? nlohmann::json(c.proved_lower_bound)
+                                                   : nlohmann::json(nullptr)}});
   }
   return a;
 }
@@ -161,7 +173,7 @@ int run_max_delay(const Common& c, double tolerance) {
                    s.phase,
                    s.delay,
                    s.margin ? fmt::format("{:.3e}", *s.margin) : "-",
-                   s.feasible ? "feasible" : "not",
+                   s.feasible ? (s.proved ? "proved" : "numeric") : "not",
                    s.seconds);
         std::fflush(stdout);
       });
@@ -181,6 +193,17 @@ int run_max_delay(const Common& c, double tolerance) {
           r.at_bound.margin.value_or(NAN),
           worst_lambda(r.at_bound.checks),
           lmi::to_string(r.at_bound.status));
+      fmt::print("  proved: {}; largest delay tested with a proved certificate {}, with a "
+                 "numerically verified one {} (decided on: {})\n",
+                 r.at_bound.proved_margin
+                     ? fmt::format("λmin ≥ {:.4e} over the strict LMIs at {:.5f} s, for the exact "
+                                   "matrices",
+                                   *r.at_bound.proved_margin,
+                                   r.max_delay)
+                     : "the certificate at the bound is only numerically verified",
+                 r.max_delay_proved ? fmt::format("{:.5f} s", *r.max_delay_proved) : "none",
+                 r.max_delay_numeric ? fmt::format("{:.5f} s", *r.max_delay_numeric) : "none",
+                 c.verdict);
       fmt::print("  just above, at {:.5f} s: not feasible (verified margin {:.4e}{})\n",
                  r.infeasible_above,
                  r.above_bound.verified_margin.value_or(NAN),
@@ -201,6 +224,11 @@ int run_max_delay(const Common& c, double tolerance) {
   j["infeasible_above"] = r.infeasible_above;
   j["found"] = r.found;
   j["margin_at_bound"] = opt(r.at_bound.verified_margin);
+  j["verdict"] = c.verdict;
+  j["proved"] = r.at_bound.proved_feasible;
+  j["proved_margin"] = opt(r.at_bound.proved_margin);
+  j["max_delay_proved"] = opt(r.max_delay_proved);
+  j["max_delay_numeric"] = opt(r.max_delay_numeric);
   j["solver_margin_at_bound"] = opt(r.at_bound.margin);
   j["margin_above_bound"] = opt(r.above_bound.verified_margin);
   j["lemma"] = dl::to_string(l.options.lemma);
@@ -224,6 +252,8 @@ int run_max_delay(const Common& c, double tolerance) {
     steps.push_back({{"delay", s.delay},
                      {"margin", opt(s.margin)},
                      {"feasible", s.feasible},
+                     {"proved", s.proved},
+                     {"proved_margin", opt(s.proved_margin)},
                      {"seconds", s.seconds},
                      {"phase", s.phase}});
   }
@@ -295,6 +325,12 @@ int run_doa(const Common& c,
                  r.contributions[k]);
     }
     if (with_rho2) fmt::print("  rho_m2 + rho_s2 = {:.6g} (included)\n", r.rho2_term);
+    fmt::print("  {}\n",
+               r.delta_max_proved
+                   ? fmt::format("proved: every LMI holds for the exact matrices at the point, so "
+                                 "delta_max >= {:.6f} (omega_bar rounded up)",
+                                 *r.delta_max_proved)
+                   : std::string("not proved: the LMIs are only numerically verified at the point"));
     fmt::print("  {}: {} ({}; {:.3f} s)\n",
                r.certified ? "certified (every LMI re-verified at the point)" : "NOT certified",
                lmi::to_string(r.status),
@@ -311,6 +347,8 @@ int run_doa(const Common& c,
   j["contributions"] = r.contributions;
   j["rho2_included"] = with_rho2;
   j["certified"] = r.certified;
+  j["proved"] = r.proved;
+  j["delta_max_proved"] = opt(r.delta_max_proved);
   j["optimal"] = r.optimal;
   j["status"] = lmi::to_string(r.status);
   j["lemma"] = dl::to_string(l.options.lemma);

@@ -1229,7 +1229,7 @@ Result Ipm::run(Clock::time_point t0) {
     // The stall of the double Newton system shows at once when the last steps were long and
     // the residuals are within tolerance, yet the gap no longer follows μ: the switch to the
     // double-double system need not wait kExtendedAfter iterations then (hinf1 42 → 40,
-    // hinf4 32 → 30, qap8 42 → 40, qap10 47 → 45 iterations; SDP_RESULTS.md, session 20).
+    // hinf4 32 → 30, qap8 42 → 40, qap10 47 → 45 iterations).
     const bool residual_stall = !gap_follows_mu && feas <= 1.0 && last_ap_ > 0.9 && last_ad_ > 0.9;
     const bool mu_progress = r_.mu < 0.5 * progress_mu &&
                              feas <= 10 * std::max(best_feas, 1.0) && gap_follows_mu;
@@ -1249,8 +1249,7 @@ Result Ipm::run(Clock::time_point t0) {
       if (ext.estimated_work() <= s_.extended_max_work) {
         extended_.emplace(std::move(ext));
         // And with the NT direction: HKM's iterates on qap8 keep stalling there with steps of
-        // 0.1–0.6 even with the exact system; NT's symmetric scaling converges (SDP_RESULTS.md,
-        // session 12).
+        // 0.1–0.6 even with the exact system; NT's symmetric scaling converges.
         enable_nt();
         record(k, 0, 0, 0);
         restore_best();

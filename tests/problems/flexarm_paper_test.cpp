@@ -1,5 +1,5 @@
 // The two-link flexible arm of Araújo et al., Appl. Sci. 11 (2021) 9907: the spec's
-// published-vs-reproduced table (../shared/specs/receptance_flexarm.md §6), re-derived here.
+// published-vs-reproduced table (docs/receptance.md), re-derived here.
 #include <algorithm>
 #include <complex>
 #include <vector>

@@ -121,7 +121,7 @@ TEST(TeleoperationLkTest, WithoutLmi9TheBoundIsTwentySeconds) {
   ASSERT_TRUE(r.found) << r.message;
   // Spec variant G: 19.9929 (tolerance 1e-3 there). Near it the margin t* is ≈ 1e-10, below
   // the dual residual's rounding floor at these y (≈ 6e-10): whether the returned point verifies
-  // is decided by rounding. Measured (session 14, `test_delay` one by one): t* ≈ 2.5e-10 at
+  // is decided by rounding. Measured (`test_delay` one by one): t* ≈ 2.5e-10 at
   // 19.86 s yet not verified, verified at 19.88–19.98 s, 19.92 s verified or not depending on
   // the iterate the solver's stall rules keep; 20.16 s is infeasible by 4.7e-4. So only the
   // bracket is a test; the bisection has reported 19.98 and 19.895.

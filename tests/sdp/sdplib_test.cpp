@@ -28,9 +28,8 @@ INSTANTIATE_TEST_SUITE_P(
 
 // The NT direction (Settings::direction = kNt) on a cross-section: every family whose
 // problems it solves, both infeasible kinds, and a hard one (hinf4: certified only by the
-// double-double end game, 12 of its 34 iterations in session 14). On the 33 bundled files up
-// to qap10's size NT gets the same verdicts as HKM (session 14; arch8 was the exception in
-// session 7, benchmarks/SDP_RESULTS.md).
+// double-double end game, 12 of its 34 iterations). On the 33 bundled files up
+// to qap10's size NT gets the same verdicts as HKM.
 class SdplibNtTest : public testing::TestWithParam<std::string> {};
 
 TEST_P(SdplibNtTest, SolvedToKnownOptimumOrCertifiedInfeasible) {

@@ -46,7 +46,7 @@ TEST(SpecInstancesTest, StepBWithMsRowsKeepsIteratingWhileMuFalls) {
   // gap stays ≈ 1 for ten iterations while the method converges; a stall rule on the gap
   // alone stopped it at iteration 20 with gap 0.97. csdp 6.2: −7.3320e-4 / −7.3375e-4.
   // Whether double alone certifies it depends on the build's last bits (the release build
-  // stalls at gap 1.7e-8 and the double-double end game of session 12 certifies it; the
+  // stalls at gap 1.7e-8 and the double-double end game certifies it; the
   // sanitizer build converges in double): optimal either way.
   const sdp::Problem p = sdp::read_sdpa(std::filesystem::path(DELAYLMI_TEST_DATA_DIR) /
                                         "placement" / "stepB_ms_tc1.dat-s");

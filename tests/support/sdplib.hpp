@@ -115,7 +115,7 @@ inline void check_problem(const std::string& name, const sdp::Settings& settings
     EXPECT_LE(c.dual_infeasibility_rel, 1e-8);
     EXPECT_LE(c.gap_rel, 1e-8);
     // ⟨X, Z⟩ too: with a huge X or y the objective gap can be small while the point is not
-    // (hinf4 and qap10 were called optimal with ⟨X, Z⟩ ≈ 5e-7 relative until session 14).
+    // (hinf4 and qap10 were once called optimal with ⟨X, Z⟩ ≈ 5e-7 relative).
     EXPECT_LE(c.complementarity_rel, 1e-8);
     // λmin is computed to about n·eps·‖X‖ (gpp250-1: −2.9e-11 with ‖X‖ ≈ 250 on one CPU).
     EXPECT_GE(c.min_eig_X, -1e-12 * (1 + c.norm_X));

@@ -42,7 +42,7 @@ struct Settings {
   /// best iterate on, with the NT direction — if its estimated operation count per iteration
   /// is at most this. 0 disables it. One unit is one double-double operation: ≈ 0.35–1.1 ns
   /// with the AVX2+FMA kernels (qap10, 4.1e8: 0.15 s per iteration; control7, 3.8e8: 0.4 s;
-  /// session 18), several times that on a CPU without FMA (each FMA a call into libm).
+  /// measured on this project's 2-core VMs), several times that on a CPU without FMA (each FMA a call into libm).
   double extended_max_work = 1e9;
   /// Called once per iteration with the iteration log line (the library never prints).
   std::function<void(const IterationRecord&)> on_iteration;
