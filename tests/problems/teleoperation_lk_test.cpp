@@ -184,3 +184,43 @@ TEST(TeleoperationLkTest, BadDataIsRejectedNamingTheField) {
 
 }  // namespace
 }  // namespace delaylmi
+
+namespace delaylmi {
+namespace {
+
+// The proved verdict: clearly inside the bound every strict LMI is proved positive definite for
+// the exact matrices at the returned point, with a proved margin no larger than the verified one;
+// just above the bound nothing is proved; the bound found on the proved verdict is the one found
+// on the numerical verdict (to the bisection tolerance) and its certificate is proved.
+TEST(TeleoperationProofTest, CertificatesAreProvedInsideAndAtTheBound) {
+  const dl::DelayTest inside = dl::test_delay(paper(), 2.0, options());
+  ASSERT_TRUE(inside.proved_feasible) << inside.message;
+  ASSERT_TRUE(inside.proved_margin.has_value());
+  EXPECT_GT(*inside.proved_margin, 0.0);
+  EXPECT_LE(*inside.proved_margin, *inside.verified_margin * (1 + 1e-12));
+  const dl::DelayTest above = dl::test_delay(paper(), 4.1, options());
+  EXPECT_FALSE(above.proved_feasible);
+  EXPECT_FALSE(above.feasible);
+
+  const dl::MaxDelayResult proved = bound(options());
+  ASSERT_TRUE(proved.found) << proved.message;
+  EXPECT_TRUE(proved.at_bound.proved_feasible);
+  ASSERT_TRUE(proved.max_delay_proved.has_value());
+  EXPECT_EQ(*proved.max_delay_proved, proved.max_delay);
+  dl::LkOptions numeric = options();
+  numeric.decide_on = dl::Evidence::kNumeric;
+  const dl::MaxDelayResult checked = bound(numeric);
+  EXPECT_NEAR(checked.max_delay, proved.max_delay, 2e-4);
+}
+
+// δmax from a proved point: a rigorous lower bound a hair below the computed δmax.
+TEST(TeleoperationProofTest, DeltaMaxHasAProvedLowerBound) {
+  const dl::DoaResult r = dl::domain_of_attraction(paper(), 1.3997, options());
+  ASSERT_TRUE(r.proved) << r.message;
+  ASSERT_TRUE(r.delta_max_proved.has_value());
+  EXPECT_LE(*r.delta_max_proved, r.delta_max);
+  EXPECT_GT(*r.delta_max_proved, r.delta_max * (1 - 1e-12));
+}
+
+}  // namespace
+}  // namespace delaylmi

@@ -499,7 +499,12 @@ DoaResult domain_of_attraction(const TeleoperationLmiData& data,
                   });
   if (out.omega_bar + out.rho2_term > 0)
     out.delta_max = 1.0 / std::sqrt(out.omega_bar + out.rho2_term);
-  out.proved = r.proved();
+  // Any point whose LMIs all hold gives a valid estimate, whether or not the solver also
+  // certified optimality (as for `certified` above).
+  out.proved = !r.checks.empty() &&
+               std::all_of(r.checks.begin(), r.checks.end(), [](const lmi::ConstraintCheck& c) {
+                 return c.proof == sdp::Verdict::kProved;
+               });
   if (out.proved) {
     // ω̄ at a proved feasible point bounds the optimum from above; rounded up term by term
     // (at most 11 non-negative roundings: the factor covers them), then δmax rounded down.
