@@ -178,7 +178,8 @@ std::string to_string(Status s) {
 std::vector<ConstraintCheck> check_constraints(const Problem& problem,
                                                const Eigen::VectorXd& y,
                                                double check_tolerance,
-                                               const std::vector<double>* margins) {
+                                               const std::vector<double>* margins,
+                                               const sdp::ProofOptions& proof_options) {
   std::vector<ConstraintCheck> out;
   out.reserve(problem.constraints().size());
   for (std::size_t ci = 0; ci < problem.constraints().size(); ++ci) {
@@ -205,7 +206,7 @@ std::vector<ConstraintCheck> check_constraints(const Problem& problem,
           k.min_eigenvalue >= k.margin - k.tolerance && (!c.strict || k.min_eigenvalue > 0.0);
       // λmin ≥ ε, and > 0 for a strict constraint: with ε > 0 the first implies the second.
       proof = sdp::prove_eigenvalue_bound(c.expr.constant(), c.expr.coefficients(), y, k.margin,
-                                          c.strict && k.margin <= 0);
+                                          c.strict && k.margin <= 0, proof_options);
     } else {
       k.size = e.size();
       k.min_eigenvalue = -e.cwiseAbs().maxCoeff();
@@ -434,7 +435,8 @@ Result solve_once(const Problem& problem,
   const auto t1 = std::chrono::steady_clock::now();
   if (ysdp) {
     r.y = compiled.expand(*ysdp);
-    r.checks = check_constraints(problem, *r.y, options.check_tolerance, &compiled.margins);
+    r.checks = check_constraints(problem, *r.y, options.check_tolerance, &compiled.margins,
+                                 options.proof);
     if (problem.sense() != Sense::kFeasibility)
       r.objective = problem.objective().evaluate(*r.y)(0, 0);
   }

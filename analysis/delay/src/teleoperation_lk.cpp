@@ -226,6 +226,7 @@ lmi::SolveOptions LkOptions::default_solve_options() {
   lmi::SolveOptions o;
   o.sdp.tol_gap_rel = 1e-11;
   o.sdp.tol_feas_rel = 1e-11;
+  o.proof = sdp::ProofOptions{};  // with the exact fallback: the verdict rests on the proofs
   return o;
 }
 

@@ -113,6 +113,16 @@ struct SolveOptions {
   /// infeasible, unbounded), solve once more with max_step_fraction = min(0.85, 0.9·current)
   /// and keep the conclusive or better verified result; Result::message says so.
   bool retry_with_shorter_steps = true;
+  /// The proofs of ConstraintCheck::proof. The exact rational fallback is off by default
+  /// (exact_max_order = 0: floating-point proofs only, undecided where their rounding bound is
+  /// too coarse) because it costs far more than the check near singular constraints; an analysis
+  /// whose verdict rests on the proof turns it on (the teleoperation search: order ≤ 40).
+  sdp::ProofOptions proof = no_exact_proof();
+  [[nodiscard]] static sdp::ProofOptions no_exact_proof() {
+    sdp::ProofOptions o;
+    o.exact_max_order = 0;
+    return o;
+  }
   /// When set, the compiled problem is also written there in SDPA sparse format.
   std::optional<std::filesystem::path> export_path;
 };
@@ -197,7 +207,8 @@ struct Result {
     const Problem& problem,
     const Eigen::VectorXd& y,
     double check_tolerance,
-    const std::vector<double>* margins = nullptr);
+    const std::vector<double>* margins = nullptr,
+    const sdp::ProofOptions& proof = {});
 
 /// Compiles and solves. Total for the solve itself (solver trouble is a Status); throws
 /// InvalidModel only for what compile() rejects or bad options.
