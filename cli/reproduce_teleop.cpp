@@ -1,5 +1,5 @@
 // Rows of `delaylmi reproduce` for the teleoperation case (issue 4): the published numbers of
-// de Lima & Souza next to what the printed theorem gives (spec lk_teleoperation.md §6, §11).
+// de Lima & Souza next to what the printed theorem gives (docs/teleoperation.md §6).
 #include <chrono>
 #include <cmath>
 #include <string>
@@ -19,7 +19,16 @@ namespace {
 namespace dl = analysis::delay;
 namespace tp = problems::teleoperation;
 
-constexpr const char* kNotReproducible = "not reproducible from the printed theorem (spec §11)";
+constexpr const char* kNotReproducible =
+    "not reproducible from the printed theorem (docs/teleoperation.md §6)";
+
+// Which kind of certificate a number rests on.
+std::string evidence(const dl::DelayTest& t) {
+  if (t.proved_margin)
+    return fmt::format("proved, margin >= {:.1e} at the bound", *t.proved_margin);
+  return fmt::format("numerically verified only, margin {:.1e} at the bound",
+                     t.verified_margin.value_or(NAN));
+}
 
 }  // namespace
 
@@ -51,19 +60,20 @@ std::vector<ReproRow> teleop_rows(const ReproOptions& options) {
       row.status = "failed";
       row.note = r.message;
     } else if (paper_mode && lemma == dl::Lemma::kClassical) {
-      // The spec's paper-matching mode: 1.3990 ± 0.0010 s (the bound is defined to ±1e-3 s).
+      // The paper-matching mode: 1.3990 ± 0.0010 s (the bound is defined to ±1e-3 s).
       row.status =
           std::abs(r.max_delay - 1.3990) <= 1e-3 + b.tolerance ? "ok (paper mode)" : "differs";
-      row.note = "epsilon = 1e-6 strictness boundary: an artifact of the margin (spec §11)";
+      row.note = "epsilon = 1e-6 strictness boundary: an artifact of the margin "
+                 "(docs/teleoperation.md §6); " + evidence(r.at_bound);
     } else {
       row.status = kNotReproducible;
       row.note =
           paper_mode
-              ? "paper mode (epsilon = 1e-6) gives the same bound for both lemmas"
-              : fmt::format(
-                    "certified (epsilon = 0, margin {:.1e} at the bound; LMI (9) gap, spec §11); "
-                    "spec reconstruction 4.00 s",
-                    r.at_bound.verified_margin.value_or(NAN));
+              ? "paper mode (epsilon = 1e-6) gives the same bound for both lemmas; " +
+                    evidence(r.at_bound)
+              : fmt::format("epsilon = 0, {}; LMI (9) gap (docs/teleoperation.md §6); the "
+                            "printed theorem gives 4.00 s",
+                            evidence(r.at_bound));
     }
     rows.push_back(row);
   };
@@ -86,10 +96,13 @@ std::vector<ReproRow> teleop_rows(const ReproOptions& options) {
     row.published = published;
     row.computed = r.certified ? fmt::format("{:.4f}", r.delta_max) : "failed";
     row.status = r.certified ? kNotReproducible : "failed";
-    row.note =
-        r.certified
-            ? "certified (epsilon = 0; every LMI re-verified); spec reconstruction 1.7495 / 1.7381"
-            : r.message;
+    row.note = !r.certified ? r.message
+               : r.delta_max_proved
+                   ? fmt::format("proved: delta_max >= {:.6f} (every LMI proved at the point); the "
+                                 "printed theorem gives 1.7495 / 1.7381",
+                                 *r.delta_max_proved)
+                   : std::string("numerically verified only (every LMI re-checked in double); "
+                                 "the printed theorem gives 1.7495 / 1.7381");
     row.seconds = seconds_since(t0);
     rows.push_back(row);
   };

@@ -1,5 +1,5 @@
-// `delaylmi teleop max-delay|doa|simulate [FILE]`: the bilateral teleoperation case of spec
-// lk_teleoperation.md. Without FILE the built-in paper case is used.
+// `delaylmi teleop max-delay|doa|simulate [FILE]`: the bilateral teleoperation case of
+// docs/teleoperation.md. Without FILE the built-in paper case is used.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -30,13 +30,13 @@ namespace {
 namespace tp = problems::teleoperation;
 namespace dl = analysis::delay;
 
-constexpr double kPaperModeEpsilon = 1e-6;  // spec §11
+constexpr double kPaperModeEpsilon = 1e-6;  // docs/teleoperation.md §6
 constexpr const char* kArtifactNote =
     "paper mode (epsilon = 1e-6) is an artifact of the strictness margin, not a property of the "
-    "delay system (spec lk_teleoperation.md §11); epsilon = 0 certifies more";
+    "delay system (docs/teleoperation.md §6); epsilon = 0 certifies more";
 constexpr const char* kLmi9Gap =
     "LMI (9) bounds only H·[dqm, dqs, e] and omits the delayed velocity integrals in the "
-    "saturation argument (spec §11): the bound is certified for the LMIs as printed";
+    "saturation argument (docs/teleoperation.md §6): the bound is certified for the LMIs as printed";
 
 struct Common {
   std::string file;
@@ -63,7 +63,7 @@ void add_common(CLI::App* cmd, Common& c) {
   cmd->add_option(
       "--epsilon", c.epsilon, "feasible iff verified margin ≥ E (default 0: margin > 0)");
   cmd->add_flag(
-      "--paper-mode", c.paper_mode, "epsilon = 1e-6 as in spec §11 (an artifact, labelled)");
+      "--paper-mode", c.paper_mode, "epsilon = 1e-6 as in docs/teleoperation.md §6 (an artifact, labelled)");
   cmd->add_flag("--no-lmi9", c.no_lmi9, "drop LMI (9) (variant G)");
   cmd->add_flag("--independent-vertices",
                 c.independent_vertices,
@@ -457,7 +457,7 @@ int run_doa(const Common& c,
          "|\n|---|---|---|---|\n"
       << fmt::format(
              "| max delay, Theorem 1 | 1.4690 s | {:.4f} s (epsilon = {:g}) | published value not "
-             "reproducible from the printed theorem (spec §11) |\n",
+             "reproducible from the printed theorem (docs/teleoperation.md §6) |\n",
              bound.max_delay,
              l.options.strictness.epsilon)
       << fmt::format("| delta_max at {:.4f} s | {} | {:.4f} | {} |\n",
@@ -465,7 +465,7 @@ int run_doa(const Common& c,
                      ramp ? "0.9194 (ramp)"
                           : (l.options.lemma == dl::Lemma::kImproved ? "1.0551" : "1.0161"),
                      r.delta_max,
-                     "published value not reproducible from the printed theorem (spec §11)");
+                     "published value not reproducible from the printed theorem (docs/teleoperation.md §6)");
   }
   return r.certified ? kExitOk : kExitFailure;
 }
