@@ -151,7 +151,7 @@ RayleighBound rayleigh_bound(const FormedMatrix& f, VectorXd v, double threshold
   const double nn = static_cast<double>(n) * static_cast<double>(n);
   const double error = inflated(gamma_bound(nn + 2) * inflated(q_abs, nn + 4) +
                                     f.error_factor * inflated(q_terms, nn + 4) +
-                                    static_cast<double>(n) * f.error_absolute + 2 * nn * kEta,
+                                    2 * static_cast<double>(n) * f.error_absolute + 3 * nn * kEta,
                                 4);
   const double q_up = up(q + error);
   double vv = 0;
