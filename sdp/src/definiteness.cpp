@@ -166,15 +166,13 @@ RayleighBound rayleigh_bound(const FormedMatrix& f, VectorXd v, double threshold
   return r;
 }
 
-// Exact: F(x) − t·I in rationals, symmetric Gaussian elimination with positive pivots.
-DefinitenessProof exact_decision(const MatrixXd& constant,
-                                 const Eigen::SparseMatrix<double>& coefficients,
-                                 const VectorXd& x,
-                                 double threshold,
-                                 bool strict) {
-  const Index n = constant.rows();
-  std::vector<mpq_class> a(static_cast<std::size_t>(n * n));
-  for (Index p = 0; p < n * n; ++p) a[static_cast<std::size_t>(p)] = mpq_class(constant.data()[p]);
+// The entries of F(x) = C + Σ_k x_k F_k in rationals, column-major (finite data only).
+std::vector<mpq_class> exact_entries(const MatrixXd& constant,
+                                     const Eigen::SparseMatrix<double>& coefficients,
+                                     const VectorXd& x) {
+  std::vector<mpq_class> a(static_cast<std::size_t>(constant.size()));
+  for (Index p = 0; p < constant.size(); ++p)
+    a[static_cast<std::size_t>(p)] = mpq_class(constant.data()[p]);
   for (Index k = 0; k < coefficients.outerSize(); ++k) {
     const double xk = k < x.size() ? x[k] : 0.0;
     if (xk == 0) continue;
@@ -182,6 +180,17 @@ DefinitenessProof exact_decision(const MatrixXd& constant,
     for (Eigen::SparseMatrix<double>::InnerIterator it(coefficients, k); it; ++it)
       a[static_cast<std::size_t>(it.row())] += xq * mpq_class(it.value());
   }
+  return a;
+}
+
+// Exact: F(x) − t·I in rationals, symmetric Gaussian elimination with positive pivots.
+DefinitenessProof exact_decision(const MatrixXd& constant,
+                                 const Eigen::SparseMatrix<double>& coefficients,
+                                 const VectorXd& x,
+                                 double threshold,
+                                 bool strict) {
+  const Index n = constant.rows();
+  std::vector<mpq_class> a = exact_entries(constant, coefficients, x);
   auto at = [&](Index i, Index j) -> mpq_class& { return a[static_cast<std::size_t>(i + j * n)]; };
   const mpq_class t(threshold);
   std::vector<std::vector<mpq_class>> s(static_cast<std::size_t>(n),
@@ -347,8 +356,6 @@ DefinitenessProof prove_zero(const MatrixXd& constant,
                              const Eigen::SparseMatrix<double>& coefficients,
                              const VectorXd& x) {
   const Index size = constant.size();
-  std::vector<mpq_class> a(static_cast<std::size_t>(size));
-  for (Index p = 0; p < size; ++p) a[static_cast<std::size_t>(p)] = mpq_class(constant.data()[p]);
   DefinitenessProof out;
   out.method = ProofMethod::kExact;
   if (!constant.allFinite() || !x.allFinite() || coefficients.rows() != size) {
@@ -356,13 +363,8 @@ DefinitenessProof prove_zero(const MatrixXd& constant,
     out.reason = "non-finite data or inconsistent sizes";
     return out;
   }
-  for (Index k = 0; k < coefficients.outerSize(); ++k) {
-    const double xk = k < x.size() ? x[k] : 0.0;
-    if (xk == 0) continue;
-    const mpq_class xq(xk);
-    for (Eigen::SparseMatrix<double>::InnerIterator it(coefficients, k); it; ++it)
-      a[static_cast<std::size_t>(it.row())] += xq * mpq_class(it.value());
-  }
+  // Only finite data from here on: GMP aborts on a NaN or an infinity.
+  const std::vector<mpq_class> a = exact_entries(constant, coefficients, x);
   for (Index p = 0; p < size; ++p) {
     if (sgn(a[static_cast<std::size_t>(p)]) != 0) {
       out.verdict = Verdict::kRefuted;
