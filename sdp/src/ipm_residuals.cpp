@@ -71,11 +71,18 @@ void compute_residuals(const ProblemData& data, const ConstraintOperator& op,
 }
 
 double optimality_measure(const Residuals& r, const Settings& s) {
-  const double m = std::max({std::max(r.gap, r.gap_floor) / s.tol_gap_rel,
-                             r.xz_gap / s.tol_gap_rel,
-                             std::max(r.pinf, r.pinf_floor) / s.tol_feas_rel,
-                             std::max(r.dinf, r.dinf_floor) / s.tol_feas_rel});
-  return std::isfinite(m) ? m : kInf;
+  // Every term is tested for finiteness: std::max passes a NaN through only in some argument
+  // positions, and a NaN residual must never count as within tolerance.
+  const double terms[] = {std::max(r.gap, r.gap_floor) / s.tol_gap_rel,
+                          r.xz_gap / s.tol_gap_rel,
+                          std::max(r.pinf, r.pinf_floor) / s.tol_feas_rel,
+                          std::max(r.dinf, r.dinf_floor) / s.tol_feas_rel};
+  double m = 0;
+  for (const double t : terms) {
+    if (!std::isfinite(t)) return kInf;
+    m = std::max(m, t);
+  }
+  return m;
 }
 
 }  // namespace delaylmi::sdp::detail
