@@ -11,9 +11,10 @@
 namespace delaylmi::sdp::detail {
 
 /// Block-sized dense matrices the interior-point method keeps at once: X, Z, their Cholesky
-/// factors, Z⁻¹, C, the best iterate, the residual Rd (twice), the predictor and corrector
-/// steps, and the workspaces of the step, polish and affine tests (solver.cpp, class Ipm),
-/// rounded up for the temporaries of the products and eigenvalue computations.
+/// factors, Z⁻¹, C, the best iterate, the residual Rd (three times), the predictor and
+/// corrector steps, and the workspaces of the products, the step length and the candidate
+/// points (ipm_state.hpp: 28 with HKM, 34 with NT), rounded for the temporaries of the
+/// eigenvalue computations.
 inline constexpr double kBlockSizedMatrices = 30;
 /// m×m matrices with a dense Schur matrix: M, its factor, and the Gram matrix of the
 /// dependency presolve.
