@@ -22,7 +22,7 @@ if [ -z "$cxx" ]; then
 fi
 
 # Only the sources the parser needs.
-sources=("$root/sdp/src/sdpa_io.cpp" "$root/sdp/src/sdpa_names.cpp" "$root/sdp/src/problem.cpp")
+sources=("$root/sdp/src/sdpa_io.cpp" "$root/sdp/src/sdpa_parser.cpp" "$root/sdp/src/sdpa_names.cpp" "$root/sdp/src/problem.cpp")
 [ -f "$root/sdp/src/status.cpp" ] && sources+=("$root/sdp/src/status.cpp")
 
 mkdir -p "$out"
