@@ -12,7 +12,7 @@
 // ≈ 1e-32·cond(M): the defect A(dX) − Rp shrinks to the rounding of dX to double.
 //
 // Outputs (dy, dX, dZ) are rounded to double; nothing else of the method changes (but the
-// solver takes the NT direction, L = R = W, once it uses this: see solver.cpp). Cost per
+// solver takes the NT direction, L = R = W, once it uses this: see ipm_newton.cpp). Cost per
 // iteration, with K_j the rows of A_j's support in a block of order n: Σ_j (2·nnz_j·n +
 // |K_j|·n²) for the products L A_j R, Σ_blocks parts·nnz/2 for M's entries (read on A_i's
 // entries only), m³/3 for the Cholesky factor, 4n³ per block for the right-hand sides and dX;
