@@ -1,0 +1,122 @@
+// One point of a sweep: the command's analysis of the problem file at that point
+// (sweep/sweep.hpp).
+#include <sweep/sweep.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <new>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include <analysis/delay/teleoperation_lk.hpp>
+#include <problems/teleoperation/lmi_data.hpp>
+#include <problems/teleoperation/teleoperation_problem.hpp>
+
+namespace delaylmi::sweep {
+namespace {
+
+namespace dl = analysis::delay;
+namespace tp = problems::teleoperation;
+
+/// The options `delaylmi teleop` uses for a file with its defaults: the improved lemma, the
+/// file's delay convention, ε = 0 with the margin on X1, X2, LMI (9) on, the in-house solver.
+dl::LkOptions teleop_options(const tp::TeleoperationProblem& problem, const SweepSpec& spec) {
+  dl::LkOptions o;
+  o.convention = tp::lmi_convention(problem.convention);
+  o.decide_on = spec.numeric_verdict ? dl::Evidence::kNumeric : dl::Evidence::kProved;
+  return o;
+}
+
+void max_delay_point(const SweepSpec& spec, const tp::TeleoperationProblem& problem,
+                     PointResult& r) {
+  const tp::LmiDataWithBounds lmi = tp::lmi_data(problem);
+  dl::BisectionSettings b;
+  b.tolerance = spec.tolerance;
+  const dl::MaxDelayResult m = dl::max_delay(lmi.data, teleop_options(problem, spec), b);
+  r.sdps = static_cast<int>(m.steps.size());
+  const auto opt = [&](bool engaged, double v) {
+    return engaged ? std::optional<double>(v) : std::nullopt;
+  };
+  r.values = {opt(m.found, m.max_delay),
+              m.max_delay_proved,
+              m.max_delay_numeric,
+              opt(m.found, m.infeasible_above),
+              m.found ? m.at_bound.verified_margin : std::nullopt,
+              m.found ? m.at_bound.proved_margin : std::nullopt};
+  r.certificate = !m.found                        ? "none"
+                  : m.at_bound.proved_feasible    ? "proved"
+                  : m.at_bound.numerically_feasible ? "numeric"
+                                                    : "none";
+  if (!m.found) r.error = m.message;
+}
+
+void doa_point(const SweepSpec& spec, const tp::TeleoperationProblem& problem, PointResult& r) {
+  const tp::LmiDataWithBounds lmi = tp::lmi_data(problem);
+  const dl::DoaResult d =
+      dl::domain_of_attraction(lmi.data, spec.delay, teleop_options(problem, spec));
+  r.sdps = 1;
+  r.values = {d.certified ? std::optional<double>(d.delta_max) : std::nullopt,
+              d.delta_max_proved,
+              d.certified ? std::optional<double>(d.omega_bar) : std::nullopt};
+  r.certificate = d.proved ? "proved" : d.certified ? "numeric" : "none";
+  if (!d.certified) r.error = d.message;
+}
+
+}  // namespace
+
+std::string_view to_string(PointStatus s) {
+  switch (s) {
+    case PointStatus::kOk: return "ok";
+    case PointStatus::kInvalidInput: return "invalid_input";
+    case PointStatus::kFailed: return "failed";
+  }
+  return "?";
+}
+
+std::optional<PointStatus> point_status_from_string(std::string_view s) {
+  for (const PointStatus p : {PointStatus::kOk, PointStatus::kInvalidInput, PointStatus::kFailed}) {
+    if (to_string(p) == s) return p;
+  }
+  return std::nullopt;
+}
+
+std::vector<std::string> value_columns(Command c) {
+  switch (c) {
+    case Command::kTeleopMaxDelay:
+      return {"max_delay", "max_delay_proved", "max_delay_numeric", "infeasible_above",
+              "margin_at_bound", "proved_margin"};
+    case Command::kTeleopDoa: return {"delta_max", "delta_max_proved", "omega_bar"};
+  }
+  return {};
+}
+
+PointResult evaluate_point(const SweepSpec& spec, std::size_t index) {
+  const auto t0 = std::chrono::steady_clock::now();
+  PointResult r;
+  r.index = index;
+  r.coordinates = spec.coordinates(index);
+  r.values.assign(value_columns(spec.command).size(), std::nullopt);
+  try {
+    const std::string text = point_problem_text(spec, r.coordinates);
+    const tp::TeleoperationProblem problem =
+        tp::parse_teleoperation(text, fmt::format("{} (point {})", spec.origin, index));
+    switch (spec.command) {
+      case Command::kTeleopMaxDelay: max_delay_point(spec, problem, r); break;
+      case Command::kTeleopDoa: doa_point(spec, problem, r); break;
+    }
+  } catch (const std::invalid_argument& e) {
+    r.status = PointStatus::kInvalidInput;
+    r.error = e.what();
+  } catch (const std::bad_alloc&) {
+    r.status = PointStatus::kFailed;
+    r.error = "out of memory";
+  } catch (const std::exception& e) {
+    r.status = PointStatus::kFailed;
+    r.error = e.what();
+  }
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+}  // namespace delaylmi::sweep
