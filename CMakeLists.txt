@@ -51,6 +51,11 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET GLOBAL ipopt)
 pkg_check_modules(GMPXX REQUIRED IMPORTED_TARGET GLOBAL gmpxx)  # exact rational arithmetic
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
+find_package(Threads REQUIRED)
+# Sweeps across machines (sweep/) when MPI is there (Debian: libopenmpi-dev); without it the
+# sweep runs on one machine and refuses a multi-rank launch with a message. The C API only.
+set(MPI_CXX_SKIP_MPICXX ON)
+find_package(MPI COMPONENTS CXX)
 
 # Eigen's dense products and triangular solves go through OpenBLAS (run-time dispatched SIMD
 # kernels); Eigen alone compiles for baseline x86-64 only. Every translation unit that includes

@@ -13,7 +13,7 @@ packages=(
   coinor-libipopt-dev libnlopt-cxx-dev libgmp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libtomlplusplus-dev libfmt-dev
-  zlib1g-dev gnuplot-nox coinor-csdp sdpa
+  zlib1g-dev gnuplot-nox coinor-csdp sdpa libopenmpi-dev openmpi-bin
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -1,5 +1,4 @@
 # sweep: parameter sweeps of one analysis over a grid of problem-file values, on worker threads.
-find_package(Threads REQUIRED)
 file(GLOB sweep_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(sweep STATIC ${sweep_sources})
 add_library(delaylmi::sweep ALIAS sweep)
@@ -8,3 +7,10 @@ target_include_directories(sweep
 target_link_libraries(sweep
   PUBLIC problems analysis Threads::Threads
   PRIVATE fmt::fmt tomlplusplus::tomlplusplus $<BUILD_INTERFACE:delaylmi_warnings>)
+if(TARGET MPI::MPI_CXX)
+  target_link_libraries(sweep PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(sweep PRIVATE DELAYLMI_WITH_MPI)
+  message(STATUS "sweep: with MPI ${MPI_CXX_VERSION}")
+else()
+  message(STATUS "sweep: without MPI (libopenmpi-dev not found): no multi-rank sweeps")
+endif()

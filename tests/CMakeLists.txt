@@ -31,3 +31,8 @@ delaylmi_layer_tests(cli fast sdp nlohmann_json::nlohmann_json)
 if(TARGET cli_tests)
   add_dependencies(cli_tests delaylmi)
 endif()
+# tests/cli/sweep_mpi_cli_test.cpp runs `mpirun -np 3 delaylmi sweep` when the program has MPI;
+# not under the sanitizers (Open MPI's own allocations would be reported as leaks).
+if(TARGET cli_tests AND TARGET MPI::MPI_CXX AND NOT DELAYLMI_SANITIZE)
+  target_compile_definitions(cli_tests PRIVATE DELAYLMI_TEST_MPIRUN="${MPIEXEC_EXECUTABLE}")
+endif()

@@ -1,4 +1,5 @@
 // `delaylmi sweep FILE.toml`: one analysis over a grid of problem-file values (sweep/).
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <stdexcept>
@@ -7,6 +8,7 @@
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
 
+#include <sweep/distributed.hpp>
 #include <sweep/runner.hpp>
 #include <sweep/sweep.hpp>
 
@@ -79,9 +81,21 @@ int run(const SweepOptions& o) {
   ro.jobs = o.jobs > 0 ? o.jobs : available_cpus();
   ro.out = o.out;
   ro.max_points = o.limit;
-  if (!o.quiet) {
-    fmt::print("sweep of {} over {} points ({} axes), {} worker{}\n", sweep::to_string(spec.command),
-               spec.num_points(), spec.axes.size(), ro.jobs, ro.jobs == 1 ? "" : "s");
+  const sweep::Launch launch = sweep::detect_launch();
+  if (launch.distributed() && !sweep::built_with_mpi()) {
+    throw std::invalid_argument(fmt::format(
+        "sweep: started as one of {} ranks ({}), but {}", launch.size, launch.launcher_variable,
+        "this delaylmi was built without MPI: install libopenmpi-dev and build again, or run "
+        "it without mpirun (it uses the cores of this machine, --jobs)"));
+  }
+  bool coordinator = true;
+  const bool quiet = o.quiet;
+  if (!quiet) {
+    const std::string workers =
+        launch.distributed()
+            ? fmt::format("{} MPI ranks (rank 0 hands out the points, {} compute)", launch.size,
+                          launch.size - 1)
+            : fmt::format("{} worker{}", ro.jobs, ro.jobs == 1 ? "" : "s");
     ro.progress = [](const sweep::Progress& p) {
       const double rate = p.done / std::max(p.seconds, 1e-9);
       fmt::print(stderr, "sweep: {}/{} points done in this run ({} of the sweep), {:.2f} points/s, "
@@ -89,8 +103,15 @@ int run(const SweepOptions& o) {
                  p.done, p.pending, p.total, rate, duration((p.pending - p.done) / rate));
       std::fflush(stderr);
     };
+    if (launch.rank == 0) {  // only rank 0 prints
+      fmt::print("sweep of {} over {} points ({} axes), {}\n", sweep::to_string(spec.command),
+                 spec.num_points(), spec.axes.size(), workers);
+    }
   }
-  const sweep::RunSummary s = sweep::run_sweep(spec, ro);
+  const sweep::RunSummary s = launch.distributed()
+                                  ? sweep::run_sweep_distributed(spec, ro, &coordinator)
+                                  : sweep::run_sweep(spec, ro);
+  if (!coordinator) return kExitOk;
   if (!o.quiet) {
     if (s.skipped > 0) {
       fmt::print("{} points were already in {}; {} computed now, {} remain\n", s.skipped, o.out,

@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -94,56 +95,72 @@ std::string csv_row(const PointResult& r) {
   return join(f);
 }
 
+std::optional<PointResult> parse_row(const SweepSpec& spec, const std::string& line,
+                                     std::string* why) {
+  const auto no = [&](std::string reason) -> std::optional<PointResult> {
+    if (why != nullptr) *why = std::move(reason);
+    return std::nullopt;
+  };
+  const std::size_t naxes = spec.axes.size();
+  const std::size_t nvalues = value_columns(spec.command).size();
+  const std::size_t nfields = csv_header(spec).size();
+  const auto f = fields(line);
+  if (!f || f->size() != nfields) return no(fmt::format("expected {} fields", nfields));
+  PointResult r;
+  const std::optional<double> index = parse_double((*f)[0]);
+  if (!index || *index < 0 || *index != std::floor(*index) ||
+      *index >= static_cast<double>(spec.num_points())) {
+    return no("index out of range");
+  }
+  r.index = static_cast<std::size_t>(*index);
+  for (std::size_t a = 0; a < naxes; ++a) {
+    const auto c = parse_double((*f)[1 + a]);
+    if (!c) return no(fmt::format("'{}' is not a number", (*f)[1 + a]));
+    r.coordinates.push_back(*c);
+  }
+  if (r.coordinates != spec.coordinates(r.index)) {
+    return no(fmt::format("point {} has other coordinates than this sweep's", r.index));
+  }
+  const auto status = point_status_from_string((*f)[1 + naxes]);
+  if (!status) return no(fmt::format("unknown status '{}'", (*f)[1 + naxes]));
+  r.status = *status;
+  r.certificate = (*f)[2 + naxes];
+  for (std::size_t v = 0; v < nvalues; ++v) r.values.push_back(parse_double((*f)[3 + naxes + v]));
+  r.sdps = static_cast<int>(parse_double((*f)[3 + naxes + nvalues]).value_or(0));
+  r.seconds = parse_double((*f)[4 + naxes + nvalues]).value_or(0);
+  r.error = (*f)[5 + naxes + nvalues];
+  return r;
+}
+
 std::vector<PointResult> read_results(const SweepSpec& spec, const std::filesystem::path& path) {
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw std::invalid_argument(fmt::format("{}: cannot open for reading", path.string()));
-  const std::vector<std::string> header = csv_header(spec);
-  std::string line;
-  if (!std::getline(in, line) || csv_header_line(spec) != line) {
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::vector<std::string> lines;
+  for (std::size_t pos = 0; pos < text.size();) {
+    const std::size_t end = text.find('\n', pos);
+    lines.push_back(text.substr(pos, end == std::string::npos ? end : end - pos));
+    pos = end == std::string::npos ? text.size() : end + 1;
+  }
+  if (lines.empty() || lines[0] != csv_header_line(spec)) {
     throw std::invalid_argument(fmt::format(
         "{}: not the results file of this sweep (its first line must be '{}'); choose another "
         "--out or remove it",
         path.string(), csv_header_line(spec)));
   }
-  const std::size_t naxes = spec.axes.size();
-  const std::size_t nvalues = value_columns(spec.command).size();
+  // A last row without its line break was cut off by a crash: it is not read (run_sweep
+  // removes it from the file), and its point is computed again.
+  if (lines.size() > 1 && !text.empty() && text.back() != '\n') lines.pop_back();
   std::vector<PointResult> rows;
-  for (std::size_t number_of_line = 2; std::getline(in, line); ++number_of_line) {
-    if (line.empty()) continue;
-    const auto f = fields(line);
-    const auto bad = [&](const std::string& why) {
-      return std::invalid_argument(
-          fmt::format("{}:{}: {} (the results file is damaged)", path.string(), number_of_line, why));
-    };
-    if (!f || f->size() != header.size()) {
-      // The last line may be cut off by a crash: it is dropped, its point computed again.
-      if (in.peek() == std::char_traits<char>::eof()) break;
-      throw bad(fmt::format("expected {} fields", header.size()));
+  for (std::size_t k = 1; k < lines.size(); ++k) {
+    if (lines[k].empty()) continue;
+    std::string why;
+    std::optional<PointResult> r = parse_row(spec, lines[k], &why);
+    if (!r) {
+      throw std::invalid_argument(fmt::format("{}:{}: {} (the results file is damaged)",
+                                              path.string(), k + 1, why));
     }
-    PointResult r;
-    const std::optional<double> index = parse_double((*f)[0]);
-    if (!index || *index < 0 || *index != std::floor(*index) ||
-        *index >= static_cast<double>(spec.num_points())) {
-      throw bad("index out of range");
-    }
-    r.index = static_cast<std::size_t>(*index);
-    for (std::size_t a = 0; a < naxes; ++a) {
-      const auto c = parse_double((*f)[1 + a]);
-      if (!c) throw bad(fmt::format("'{}' is not a number", (*f)[1 + a]));
-      r.coordinates.push_back(*c);
-    }
-    if (r.coordinates != spec.coordinates(r.index)) {
-      throw bad(fmt::format("point {} has other coordinates than this sweep's", r.index));
-    }
-    const auto status = point_status_from_string((*f)[1 + naxes]);
-    if (!status) throw bad(fmt::format("unknown status '{}'", (*f)[1 + naxes]));
-    r.status = *status;
-    r.certificate = (*f)[2 + naxes];
-    for (std::size_t v = 0; v < nvalues; ++v) r.values.push_back(parse_double((*f)[3 + naxes + v]));
-    r.sdps = static_cast<int>(parse_double((*f)[3 + naxes + nvalues]).value_or(0));
-    r.seconds = parse_double((*f)[4 + naxes + nvalues]).value_or(0);
-    r.error = (*f)[5 + naxes + nvalues];
-    rows.push_back(std::move(r));
+    rows.push_back(std::move(*r));
   }
   return rows;
 }

@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -47,6 +48,9 @@ struct RunSummary {
 [[nodiscard]] std::string csv_header_line(const SweepSpec& spec);
 /// One row of the results file (numbers with 17 significant digits: they read back exactly).
 [[nodiscard]] std::string csv_row(const PointResult& r);
+/// One row read back (nullopt if it is not a row of this sweep; `why` says why).
+[[nodiscard]] std::optional<PointResult> parse_row(const SweepSpec& spec, const std::string& line,
+                                                   std::string* why = nullptr);
 /// Reads the rows of a results file written for `spec` (std::invalid_argument naming the line
 /// if the file is not one).
 [[nodiscard]] std::vector<PointResult> read_results(const SweepSpec& spec,
