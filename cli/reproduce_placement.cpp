@@ -150,7 +150,7 @@ std::vector<ReproRow> placement_rows(const ReproOptions& options) {
          fmt::format("Ms phase at alpha_fix {:.4f}: {}; true decay {:.4f}; {} iterations, {} SDPs "
                      "(not in the spec's reference runs)",
                      sm.ms_phase_alpha.value_or(std::nan("")),
-                     sm.ms_phase_stop.empty() ? "not run" : sm.ms_phase_stop,
+                     sm.ms_phase_stop ? pl::to_string(*sm.ms_phase_stop) : "not run",
                      -spm.abscissa(),
                      sm.iterations,
                      sm.sdps)});

@@ -178,7 +178,7 @@ int run(const std::string& file, const std::string& json_path, const Overrides& 
       fmt::print("  Ms phase (iterations marked *, at alpha_fix = {:.4f}, maximising the distance "
                  "to -1): {}{}\n",
                  *s.ms_phase_alpha,
-                 s.ms_phase_stop,
+                 s.ms_phase_stop ? pl::to_string(*s.ms_phase_stop) : "not run",
                  first == s.history.end()
                      ? std::string()
                      : fmt::format("; min |1 + L| {:.4f} (Ms {:.4f}) after iteration {}",
@@ -187,7 +187,7 @@ int run(const std::string& file, const std::string& json_path, const Overrides& 
                                    s.history.back().iteration));
     }
     fmt::print("  stop: {}; {} iterations, {} SDPs, {:.2f} s\n\n",
-               s.stop_reason,
+               pl::to_string(s.stop_reason),
                s.iterations,
                s.sdps,
                s.seconds);
@@ -343,9 +343,9 @@ int run(const std::string& file, const std::string& json_path, const Overrides& 
            {"iterations", s.iterations},
            {"sdps", s.sdps},
            {"seconds", s.seconds},
-           {"stop_reason", s.stop_reason},
+           {"stop_reason", pl::to_string(s.stop_reason)},
            {"ms_phase_alpha", s.ms_phase_alpha ? json(*s.ms_phase_alpha) : json(nullptr)},
-           {"ms_phase_stop", s.ms_phase_stop},
+           {"ms_phase_stop", s.ms_phase_stop ? pl::to_string(*s.ms_phase_stop) : ""},
            {"history", history},
            {"k0_analysis", gain_json(g0)},
            {"k_analysis", gain_json(gk)},

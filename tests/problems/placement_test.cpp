@@ -237,7 +237,7 @@ TEST(PlacementSynthesisTest, TestCase2FromUnstableK0) {
   const pl::SynthesisReport r = pl::synthesise(arm(), a.k0, a.V, o);
   std::cout << "TC2: alpha " << r.alpha << " start " << r.start_alpha.value_or(-99) << " iterations "
             << r.iterations << " sdps " << r.sdps << " seconds " << r.seconds << " stop "
-            << r.stop_reason << " k " << r.k.transpose() << "\n";
+            << pl::to_string(r.stop_reason) << " k " << r.k.transpose() << "\n";
   ASSERT_TRUE(r.certified);
   ASSERT_TRUE(r.start_alpha.has_value());
   EXPECT_NEAR(*r.start_alpha, -1.438, 0.02);
@@ -260,7 +260,7 @@ TEST(PlacementSynthesisTest, TestCase1AtTheRecommendedOrder) {
   const pl::SynthesisReport r = pl::synthesise(arm(), a.k0, a.V, o);
   std::cout << "TC1: alpha " << r.alpha << " start " << r.start_alpha.value_or(-99) << " iterations "
             << r.iterations << " sdps " << r.sdps << " seconds " << r.seconds << " stop "
-            << r.stop_reason << " rule " << r.orders_rule << " k " << r.k.transpose() << "\n";
+            << pl::to_string(r.stop_reason) << " rule " << r.orders_rule << " k " << r.k.transpose() << "\n";
   ASSERT_TRUE(r.certified);
   EXPECT_EQ(r.orders.n1, 2);
   EXPECT_EQ(r.orders.n2, 1);
@@ -357,11 +357,12 @@ TEST(PlacementSynthesisTest, MsPhaseMeetsTheTargetOnTestCase1) {
   const auto& grid = t.grid;
   const pl::SynthesisReport r = pl::synthesise(arm(), a.k0, a.V, t.options(8));
   std::cout << "TC1 Ms phase: alpha " << r.alpha << " alpha_fix " << r.ms_phase_alpha.value_or(-99)
-            << " stop " << r.ms_phase_stop << " iterations " << r.iterations << " sdps " << r.sdps
+            << " stop " << (r.ms_phase_stop ? pl::to_string(*r.ms_phase_stop) : "not run")
+            << " iterations " << r.iterations << " sdps " << r.sdps
             << " seconds " << r.seconds << "\n";
   ASSERT_TRUE(r.certified);
   ASSERT_TRUE(r.ms_phase_alpha.has_value());
-  EXPECT_EQ(r.ms_phase_stop, "target_met");
+  EXPECT_EQ(r.ms_phase_stop, pl::MsPhaseStop::kTargetMet);
   const double distance = grid.one_plus_L(r.k).cwiseAbs().minCoeff();
   EXPECT_GE(distance, 1 / 1.75);
   EXPECT_GE(r.alpha, *r.ms_phase_alpha);

@@ -240,6 +240,42 @@ void validate_synthesis(const ScaledModel& model,
 
 }  // namespace
 
+const char* to_string(StopReason r) {
+  switch (r) {
+    case StopReason::kStall:
+      return "stall";
+    case StopReason::kAlphaGoal:
+      return "alpha_goal";
+    case StopReason::kMaxIterations:
+      return "max_iterations";
+    case StopReason::kWallClock:
+      return "wall_clock";
+    case StopReason::kNoStartCertificate:
+      return "no_start_certificate";
+    case StopReason::kFinslerFailure:
+      return "finsler_failure";
+  }
+  return "max_iterations";
+}
+
+const char* to_string(MsPhaseStop s) {
+  switch (s) {
+    case MsPhaseStop::kTargetMet:
+      return "target_met";
+    case MsPhaseStop::kTrustRegion:
+      return "trust_region";
+    case MsPhaseStop::kIterations:
+      return "iterations";
+    case MsPhaseStop::kWallClock:
+      return "wall_clock";
+    case MsPhaseStop::kFinslerFailure:
+      return "finsler_failure";
+    case MsPhaseStop::kNotCertified:
+      return "not_certified";
+  }
+  return "iterations";
+}
+
 FinslerReport finsler_analyse(const ScaledModel& model,
                               const VectorXd& k,
                               const AnalysisOptions& o,
@@ -333,7 +369,7 @@ SynthesisReport synthesise(const ScaledModel& model,
   rep.kr = kr;
   rep.k = gain(kr);
   if (!start) {
-    rep.stop_reason = "no_start_certificate";
+    rep.stop_reason = StopReason::kNoStartCertificate;
     rep.seconds = seconds_since(t0);
     return rep;
   }
@@ -368,14 +404,14 @@ SynthesisReport synthesise(const ScaledModel& model,
   if (!direct_ok(kr, alpha, kr)) {
     alpha = *start;
   }
-  rep.stop_reason = "max_iterations";
+  rep.stop_reason = StopReason::kMaxIterations;
   for (int it = 1; it <= o.max_iterations; ++it) {
     if (o.alpha_goal && alpha >= *o.alpha_goal) {
-      rep.stop_reason = "alpha_goal";
+      rep.stop_reason = StopReason::kAlphaGoal;
       break;
     }
     if (out_of_time()) {
-      rep.stop_reason = "wall_clock";
+      rep.stop_reason = StopReason::kWallClock;
       break;
     }
     SynthesisIteration h;
@@ -385,12 +421,12 @@ SynthesisReport synthesise(const ScaledModel& model,
     x.alpha = alpha;
     const std::optional<VectorXd> ya = step_a(kr, x, h);
     if (!ya) {
-      rep.stop_reason = "finsler_failure";
+      rep.stop_reason = StopReason::kFinslerFailure;
       break;
     }
     const VectorXd& y = *ya;
     if (out_of_time()) {
-      rep.stop_reason = "wall_clock";
+      rep.stop_reason = StopReason::kWallClock;
       break;
     }
     // B: y fixed, kr free.
@@ -450,12 +486,12 @@ SynthesisReport synthesise(const ScaledModel& model,
     rep.history.push_back(h);
     rep.iterations = it;
     if (stall >= o.n_stall) {
-      rep.stop_reason = "stall";
+      rep.stop_reason = StopReason::kStall;
       break;
     }
   }
-  if (rep.stop_reason == "max_iterations" && o.alpha_goal && alpha >= *o.alpha_goal) {
-    rep.stop_reason = "alpha_goal";
+  if (rep.stop_reason == StopReason::kMaxIterations && o.alpha_goal && alpha >= *o.alpha_goal) {
+    rep.stop_reason = StopReason::kAlphaGoal;
   }
 
   // Ms phase (see MsConstraint): at a lowered α_fix, raise the distance to −1 directly.
@@ -471,22 +507,22 @@ SynthesisReport synthesise(const ScaledModel& model,
       return analyse(model, gain(kr_try), x).certified();
     };
     double trust = msd.ms->phase_trust;
-    rep.ms_phase_stop = "iterations";
+    rep.ms_phase_stop = MsPhaseStop::kIterations;
     if (!certified_at(kr, a_fix)) {
-      rep.ms_phase_stop = "not_certified";
+      rep.ms_phase_stop = MsPhaseStop::kNotCertified;
     } else {
       alpha = a_fix;
       for (int j = 1; j <= msd.ms->phase_iterations; ++j) {
         if (min_distance(kr) >= 1.0 / msd.ms->target) {
-          rep.ms_phase_stop = "target_met";
+          rep.ms_phase_stop = MsPhaseStop::kTargetMet;
           break;
         }
         if (trust < 1e-4) {
-          rep.ms_phase_stop = "trust_region";
+          rep.ms_phase_stop = MsPhaseStop::kTrustRegion;
           break;
         }
         if (out_of_time()) {
-          rep.ms_phase_stop = "wall_clock";
+          rep.ms_phase_stop = MsPhaseStop::kWallClock;
           break;
         }
         SynthesisIteration h;
@@ -496,7 +532,7 @@ SynthesisReport synthesise(const ScaledModel& model,
         x.alpha = a_fix;
         const std::optional<VectorXd> ya = step_a(kr, x, h);
         if (!ya) {
-          rep.ms_phase_stop = "finsler_failure";
+          rep.ms_phase_stop = MsPhaseStop::kFinslerFailure;
           break;
         }
         const MsPhaseStep ps{.t_max = 0.5 * *h.t_a, .trust = trust};
@@ -523,8 +559,8 @@ SynthesisReport synthesise(const ScaledModel& model,
         rep.history.push_back(h);
         rep.iterations = h.iteration;
       }
-      if (rep.ms_phase_stop == "iterations" && min_distance(kr) >= 1.0 / msd.ms->target) {
-        rep.ms_phase_stop = "target_met";
+      if (rep.ms_phase_stop == MsPhaseStop::kIterations && min_distance(kr) >= 1.0 / msd.ms->target) {
+        rep.ms_phase_stop = MsPhaseStop::kTargetMet;
       }
       // Raise α again while certified (the acceptance rule keeps the distance reached):
       // steps from half the drop, halved on failure down to tol_alpha.

@@ -27,6 +27,32 @@
 
 namespace delaylmi::analysis::placement {
 
+/// Why the alternation of synthesise() stopped.
+enum class StopReason {
+  kStall,               // n_stall iterations without a raise of α
+  kAlphaGoal,           // α reached SynthesisOptions::alpha_goal
+  kMaxIterations,       // max_iterations done
+  kWallClock,           // wall_seconds used up
+  kNoStartCertificate,  // no certified α*(k0) to start from
+  kFinslerFailure,      // the Finsler analysis gave no y at a certified point
+};
+/// "stall", "alpha_goal", "max_iterations", "wall_clock", "no_start_certificate",
+/// "finsler_failure" (the words of `delaylmi place --json`).
+[[nodiscard]] const char* to_string(StopReason r);
+
+/// Why the Ms phase of synthesise() stopped.
+enum class MsPhaseStop {
+  kTargetMet,       // the distance to −1 reached 1/Ms
+  kTrustRegion,     // the trust region shrank below 1e-4
+  kIterations,      // phase_iterations done
+  kWallClock,       // wall_seconds used up
+  kFinslerFailure,  // the Finsler analysis gave no y at α_fix
+  kNotCertified,    // the start point is not certified at α_fix
+};
+/// "target_met", "trust_region", "iterations", "wall_clock", "finsler_failure",
+/// "not_certified".
+[[nodiscard]] const char* to_string(MsPhaseStop s);
+
 /// Ms constraint for step B: z(ω_i; k) = 1 − a_i k with a_i = rows.row(i) (the loop-gain rows
 /// a(jω_i) of the receptance method, 1 + L = 1 − a k). At the grid's local minima of the current
 /// |z_c| that are ≤ activation (and `neighbours` points either side), step B requires
@@ -110,12 +136,10 @@ struct SynthesisReport {
   int iterations = 0;
   int sdps = 0;
   double seconds = 0;
-  std::string stop_reason;  // "stall", "alpha_goal", "max_iterations", "wall_clock",
-                            // "no_start_certificate", "finsler_failure"
+  StopReason stop_reason = StopReason::kMaxIterations;
   std::vector<SynthesisIteration> history;
   std::optional<double> ms_phase_alpha;  // α_fix of the Ms phase, when it ran
-  std::string ms_phase_stop;             // "target_met", "trust_region", "iterations",
-                                         // "wall_clock", "finsler_failure", "not_certified"
+  std::optional<MsPhaseStop> ms_phase_stop;  // when the Ms phase ran
 };
 
 /// §6.2 for k = k0 + V kr (k0: 2N, V: 2N × r). Throws receptance::InvalidInput for wrong
