@@ -53,18 +53,25 @@ std::string vertex_name(const MatrixXd& D) {
 }
 
 // Everything the three problems share: variables, the LMIs (8), (9), (10) and positivity.
+// Constraints are known by their index in p.constraints(), the order of lmi::Result::checks.
 struct Model {
   lmi::Problem p;
-  std::vector<std::string> margined;  // constraints of the form E − t·I ⪰ 0
+  std::vector<std::size_t> margined;      // constraints of the form E − t·I ⪰ 0
+  std::optional<std::size_t> margin_cap;  // t ≤ 1 (with t)
   std::optional<lmi::Variable> t;
   lmi::Variable W, Z, R, Rm, Rs;
+
+  [[nodiscard]] bool is_margined(std::size_t i) const {
+    return std::find(margined.begin(), margined.end(), i) != margined.end();
+  }
+  [[nodiscard]] bool is_margin_cap(std::size_t i) const { return margin_cap == i; }
 };
 
 // Adds E − t·I ⪰ 0 (margin form) or E ⪰ 0 (no t).
 void add_margined(Model& m, const std::string& name, const Expr& E) {
   if (m.t) {
+    m.margined.push_back(m.p.constraints().size());
     m.p.add(name, E - lmi::times_identity(*m.t, E.rows()) >= 0.0);
-    m.margined.push_back(name);
   } else {
     m.p.add(name, E >= 0.0);
   }
@@ -81,7 +88,7 @@ Model build(const TeleoperationLmiData& data,
   const double d2 = dl.d2;
   const double dm2 = dl.dm2;
   const double ds2 = dl.ds2;
-  Model m{lmi::Problem{}, {}, std::nullopt, {}, {}, {}, {}, {}};
+  Model m{lmi::Problem{}, {}, std::nullopt, std::nullopt, {}, {}, {}, {}, {}};
   lmi::Problem& p = m.p;
   m.W = p.symmetric(n, "W");
   m.Z = p.symmetric(n, "Z");
@@ -214,6 +221,7 @@ Model build(const TeleoperationLmiData& data,
     }
   }
   if (m.t) {
+    m.margin_cap = p.constraints().size();
     p.add("t_at_most_1", *m.t <= 1.0);
     p.maximize(*m.t);
   }
@@ -287,10 +295,8 @@ std::optional<double> proved_margin(const Model& m, const lmi::Result& r, double
   double margin = HUGE_VAL;
   for (std::size_t i = 0; i < r.checks.size(); ++i) {
     const lmi::ConstraintCheck& c = r.checks[i];
-    if (c.name == "t_at_most_1") continue;
-    const bool is_margined =
-        std::find(m.margined.begin(), m.margined.end(), c.name) != m.margined.end();
-    if (!is_margined) {
+    if (m.is_margin_cap(i)) continue;
+    if (!m.is_margined(i)) {
       if (c.proof != sdp::Verdict::kProved) return std::nullopt;
       continue;
     }
@@ -335,11 +341,10 @@ DelayTest test_delay(const TeleoperationLmiData& data, double reported, const Lk
     bool verified_positive = r.y.has_value() && !r.checks.empty();
     if (verified_positive) {
       const double t = r.value(*m.t)(0, 0);
-      for (const lmi::ConstraintCheck& c : r.checks) {
-        const bool is_margined =
-            std::find(m.margined.begin(), m.margined.end(), c.name) != m.margined.end();
-        if (is_margined ? !(c.min_eigenvalue + t > options.strictness.epsilon)
-                        : (!c.satisfied && c.name != "t_at_most_1")) {
+      for (std::size_t i = 0; i < r.checks.size(); ++i) {
+        const lmi::ConstraintCheck& c = r.checks[i];
+        if (m.is_margined(i) ? !(c.min_eigenvalue + t > options.strictness.epsilon)
+                             : (!c.satisfied && !m.is_margin_cap(i))) {
           verified_positive = false;
         }
       }
@@ -360,12 +365,11 @@ DelayTest test_delay(const TeleoperationLmiData& data, double reported, const Lk
   // Verified margin: min λmin(E_k) over the margined LMIs (E_k − t·I was checked).
   double verified = HUGE_VAL;
   bool others_ok = true;
-  for (const lmi::ConstraintCheck& c : r.checks) {
-    const bool is_margined =
-        std::find(m.margined.begin(), m.margined.end(), c.name) != m.margined.end();
-    if (is_margined) {
+  for (std::size_t i = 0; i < r.checks.size(); ++i) {
+    const lmi::ConstraintCheck& c = r.checks[i];
+    if (m.is_margined(i)) {
       verified = std::min(verified, c.min_eigenvalue + t);
-    } else if (c.name != "t_at_most_1") {
+    } else if (!m.is_margin_cap(i)) {
       others_ok = others_ok && c.satisfied;
     }
   }
