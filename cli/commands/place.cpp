@@ -9,7 +9,6 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
-#include <new>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -28,6 +27,7 @@
 #include "commands/commands.hpp"
 #include "commands/gain_report.hpp"
 #include "commands/json_file.hpp"
+#include "commands/run_command.hpp"
 #include "lmi/solve.hpp"
 #include "problems/flexarm/receptance_problem.hpp"
 
@@ -64,7 +64,7 @@ json root_json(const GainReport& g) {
   return json{s.real(), s.imag()};
 }
 
-int run(const std::string& file, const std::string& json_path, const Overrides& ov) {
+int run(const std::string& file, const std::string& json_path, const Overrides& ov, json& result) {
   auto p = problems::flexarm::load_receptance_problem(file);
   if (!p.plant) {
     throw rc::InvalidInput(fmt::format(
@@ -351,7 +351,7 @@ int run(const std::string& file, const std::string& json_path, const Overrides& 
            {"k_analysis", gain_json(gk)},
            {"checks", checks},
            {"delay_scale", delay_scale}};
-  write_json(json_path, out);
+  result = std::move(out);
   return ok ? kExitOk : kExitFailure;
 }
 
@@ -379,17 +379,8 @@ void register_place(CLI::App& app) {
   cmd->add_flag("--delay-scale,!--no-delay-scale", opts->ov.delay_scale,
                 "Certified delay-scale interval of the design (spec section 5; on by default)");
   cmd->callback([opts] {
-    int code = kExitOk;
-    try {
-      code = run(opts->file, opts->json, opts->ov);
-    } catch (const std::invalid_argument& e) {
-      fmt::print(stderr, "error: {}\n", e.what());
-      throw CLI::RuntimeError(kExitInvalidInput);
-    } catch (const std::bad_alloc&) {
-      fmt::print(stderr, "error: place {}: out of memory\n", opts->file);
-      throw CLI::RuntimeError(kExitFailure);
-    }
-    if (code != kExitOk) throw CLI::RuntimeError(code);
+    run_command("place " + opts->file, opts->json,
+                [&](json& result) { return run(opts->file, opts->json, opts->ov, result); });
   });
 }
 

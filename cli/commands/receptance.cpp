@@ -10,7 +10,6 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
-#include <new>
 #include <optional>
 #include <string>
 #include <vector>
@@ -27,6 +26,7 @@
 #include "commands/commands.hpp"
 #include "commands/gain_report.hpp"
 #include "commands/json_file.hpp"
+#include "commands/run_command.hpp"
 #include "commands/plot.hpp"
 #include "problems/flexarm/receptance_problem.hpp"
 
@@ -107,7 +107,8 @@ int run(const std::string& file,
         const std::string& plot_data,
         const std::string& optimizer_override,
         std::optional<std::uint64_t> seed,
-        bool no_compare) {
+        bool no_compare,
+        json& result) {
   auto p = problems::flexarm::load_receptance_problem(file);
   if (!optimizer_override.empty()) {
     const auto k = rc::parse_optimizer(optimizer_override);
@@ -271,7 +272,7 @@ int run(const std::string& file,
     if (print) fmt::print("\n{}\n", note);
     out["plots"] = note;
   }
-  write_json(json_path, out);
+  result = std::move(out);
   return exit_code;
 }
 
@@ -298,23 +299,16 @@ void register_receptance(CLI::App& app) {
   cmd->add_option("--seed", opts->seed, "Override design.seed");
   cmd->add_flag("--no-compare", opts->no_compare, "Run only the chosen optimiser");
   cmd->callback([opts] {
-    int code = kExitOk;
-    try {
-      code = run(opts->file,
+    run_command("receptance " + opts->file, opts->json, [&](json& result) {
+      return run(opts->file,
                  opts->json,
                  opts->plots,
                  opts->plot_data,
                  opts->optimizer,
                  opts->seed,
-                 opts->no_compare);
-    } catch (const std::invalid_argument& e) {
-      fmt::print(stderr, "error: {}\n", e.what());
-      throw CLI::RuntimeError(kExitInvalidInput);
-    } catch (const std::bad_alloc&) {
-      fmt::print(stderr, "error: receptance {}: out of memory\n", opts->file);
-      throw CLI::RuntimeError(kExitFailure);
-    }
-    if (code != kExitOk) throw CLI::RuntimeError(code);
+                 opts->no_compare,
+                 result);
+    });
   });
 }
 

@@ -15,6 +15,7 @@
 #include "blas_threads.hpp"
 #include "commands/commands.hpp"
 #include "commands/json_file.hpp"
+#include "commands/run_command.hpp"
 
 namespace delaylmi::cli {
 namespace {
@@ -81,7 +82,7 @@ CLI::Validator number_in(double lo, double hi, bool lo_open, const std::string& 
       fmt::format("NUMBER in {}{:g}, {:g}]", lo_open ? "(" : "[", lo, hi));
 }
 
-int run_solve(const SolveOptions& o) {
+int run_solve(const SolveOptions& o, nlohmann::json& out) {
   sdp::Problem problem;
   try {
     problem = sdp::read_sdpa(o.file);
@@ -191,7 +192,7 @@ int run_solve(const SolveOptions& o) {
         {"convention", "SDPA: primal = min c'x s.t. sum x_i F_i - F_0 >= 0"},
     };
     if (result.certificate) j["certificate_violation"] = result.certificate->violation;
-    write_json(o.json, j);
+    out = std::move(j);
   }
   switch (result.status) {
     case sdp::Status::kOptimal:
@@ -251,15 +252,11 @@ void register_sdp(CLI::App& app) {
       ->capture_default_str();
   solve->add_flag("--quiet", o->quiet,
                   "No iteration log and no summary: nothing but errors (and --json -)");
+  // Out of memory is the input's size against this machine: exit 2, as Status::kOutOfMemory.
   solve->callback([o] {
-    int code = 0;
-    try {
-      code = run_solve(*o);
-    } catch (const std::bad_alloc&) {
-      fmt::print(stderr, "error: {}: out of memory (an allocation failed)\n", o->file);
-      code = kExitInvalidInput;
-    }
-    if (code != 0) throw CLI::RuntimeError(code);
+    run_command(
+        "sdp solve " + o->file, o->json,
+        [&](nlohmann::json& out) { return run_solve(*o, out); }, kExitInvalidInput);
   });
 }
 

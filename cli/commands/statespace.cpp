@@ -38,6 +38,7 @@
 
 #include "commands/commands.hpp"
 #include "commands/json_file.hpp"
+#include "commands/run_command.hpp"
 #include "commands/plot.hpp"
 
 namespace delaylmi::cli {
@@ -361,7 +362,7 @@ void analyse(const Options& o, const Model& m, nlohmann::json& j, std::string& s
   }
 }
 
-int run(const Options& o) {
+int run(const Options& o, nlohmann::json& out) {
   nlohmann::json j;
   std::string stage = "reading the model";
   try {
@@ -380,7 +381,7 @@ int run(const Options& o) {
     fmt::print(stderr, "error: {}: {}: {}\n", o.file, stage, e.what());
     return kExitFailure;
   }
-  write_json(o.json, j);
+  out = std::move(j);
   return kExitOk;
 }
 
@@ -398,8 +399,8 @@ void register_statespace(CLI::App& app) {
   add_plot_data_option(cmd, opts->plot_data)->needs(cmd->get_option("--plot"));
   cmd->add_flag("--quiet", opts->quiet, "Print nothing but errors (and --json -)");
   cmd->callback([opts] {
-    const int code = run(*opts);
-    if (code != kExitOk) throw CLI::RuntimeError(code);
+    run_command("statespace " + opts->file, opts->json,
+                [&](nlohmann::json& out) { return run(*opts, out); });
   });
 }
 

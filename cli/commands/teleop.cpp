@@ -6,7 +6,6 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
-#include <new>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -22,6 +21,7 @@
 
 #include "commands/commands.hpp"
 #include "commands/json_file.hpp"
+#include "commands/run_command.hpp"
 #include "commands/plot.hpp"
 
 namespace delaylmi::cli {
@@ -152,7 +152,7 @@ void print_data(const Loaded& l) {
              lmi::to_string(l.options.solve.backend));
 }
 
-int run_max_delay(const Common& c, double tolerance) {
+int run_max_delay(const Common& c, double tolerance, nlohmann::json& out) {
   const Loaded l = load(c);
   if (!c.quiet) print_data(l);
   dl::BisectionSettings b;
@@ -258,7 +258,7 @@ int run_max_delay(const Common& c, double tolerance) {
                      {"phase", s.phase}});
   }
   j["steps"] = steps;
-  write_json(c.json, j);
+  out = std::move(j);
   return r.found ? kExitOk : kExitFailure;
 }
 
@@ -298,7 +298,8 @@ int run_doa(const Common& c,
             bool ramp,
             bool with_rho2,
             const std::string& report,
-            const std::string& plot_data) {
+            const std::string& plot_data,
+            nlohmann::json& out) {
   Loaded l = load(c);
   l.options.include_rho2 = with_rho2;
   const double d = delay.value_or(ramp ? 1.4690 : 1.3997);
@@ -355,7 +356,7 @@ int run_doa(const Common& c,
   j["convention"] = dl::to_string(l.options.convention);
   j["solve_seconds"] = r.solve_seconds;
   j["certificate"] = checks_json(r.checks);
-  write_json(c.json, j);
+  out = j;
 
   if (!report.empty()) {
     const std::filesystem::path md(report);
@@ -485,17 +486,8 @@ void register_teleop(CLI::App& app) {
   add_common(md, *mc);
   md->add_option("--tol", *tol, "bisection tolerance on the delay [s]")->check(CLI::PositiveNumber);
   md->callback([mc, tol] {
-    int code = kExitOk;
-    try {
-      code = run_max_delay(*mc, *tol);
-    } catch (const std::invalid_argument& e) {
-      fmt::print(stderr, "error: {}\n", e.what());
-      throw CLI::RuntimeError(kExitInvalidInput);
-    } catch (const std::bad_alloc&) {
-      fmt::print(stderr, "error: teleop max-delay: out of memory\n");
-      throw CLI::RuntimeError(kExitFailure);
-    }
-    if (code != kExitOk) throw CLI::RuntimeError(code);
+    run_command("teleop max-delay", mc->json,
+                [&](nlohmann::json& out) { return run_max_delay(*mc, *tol, out); });
   });
 
   auto* doa =
@@ -515,17 +507,9 @@ void register_teleop(CLI::App& app) {
   doa->add_option("--report", *report, "write a Markdown report (plots beside it)");
   add_plot_data_option(doa, *plot_data)->needs(doa->get_option("--report"));
   doa->callback([dc, delay, ramp, rho2, report, plot_data] {
-    int code = kExitOk;
-    try {
-      code = run_doa(*dc, *delay, *ramp, *rho2, *report, *plot_data);
-    } catch (const std::invalid_argument& e) {
-      fmt::print(stderr, "error: {}\n", e.what());
-      throw CLI::RuntimeError(kExitInvalidInput);
-    } catch (const std::bad_alloc&) {
-      fmt::print(stderr, "error: teleop doa: out of memory\n");
-      throw CLI::RuntimeError(kExitFailure);
-    }
-    if (code != kExitOk) throw CLI::RuntimeError(code);
+    run_command("teleop doa", dc->json, [&](nlohmann::json& out) {
+      return run_doa(*dc, *delay, *ramp, *rho2, *report, *plot_data, out);
+    });
   });
 
   add_teleop_simulate(*teleop);

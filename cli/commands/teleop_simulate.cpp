@@ -18,6 +18,7 @@
 
 #include "commands/commands.hpp"
 #include "commands/json_file.hpp"
+#include "commands/run_command.hpp"
 #include "commands/plot.hpp"
 
 namespace delaylmi::cli {
@@ -42,7 +43,7 @@ nlohmann::json optional_json(const std::optional<double>& v) {
   return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
 }
 
-int run_simulate(const SimulateOptions& o) {
+int run_simulate(const SimulateOptions& o, nlohmann::json& result) {
   tp::TeleoperationProblem p;
   try {
     p = o.file.empty() ? tp::paper_teleoperation() : tp::load_teleoperation(o.file);
@@ -181,7 +182,7 @@ int run_simulate(const SimulateOptions& o) {
     fmt::print(stderr, "error: {}\n", e.what());
     return kExitFailure;
   }
-  write_json(o.json, j);
+  result = std::move(j);
   return kExitOk;
 }
 
@@ -204,8 +205,8 @@ void add_teleop_simulate(CLI::App& teleop) {
   add_json_option(cmd, opts->json, "the summary");
   cmd->add_flag("--quiet", opts->quiet, "Print nothing but errors (and --json -)");
   cmd->callback([opts] {
-    const int code = run_simulate(*opts);
-    if (code != kExitOk) throw CLI::RuntimeError(code);
+    run_command("teleop simulate", opts->json,
+                [&](nlohmann::json& out) { return run_simulate(*opts, out); });
   });
 }
 
