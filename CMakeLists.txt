@@ -69,6 +69,7 @@ add_subdirectory(sdp)
 add_subdirectory(lmi)
 add_subdirectory(analysis)
 add_subdirectory(problems)
+add_subdirectory(reproduce)
 add_subdirectory(cli)
 
 if(DELAYLMI_BUILD_TESTS)

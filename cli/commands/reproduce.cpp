@@ -1,49 +1,38 @@
-// `delaylmi reproduce`: the README's main job. One table, published vs computed.
+// `delaylmi reproduce`: the README's main job. One table, published vs computed; the rows are
+// computed by the reproduce library (reproduce/), this file prints them.
 #include <algorithm>
-#include <fstream>
-#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
+#include <reproduce/groups.hpp>
 
 #include "commands/commands.hpp"
 #include "commands/json_file.hpp"
-#include "reproduce_rows.hpp"
+#include "commands/reproduce_table.hpp"
+#include "commands/run_command.hpp"
 
 namespace delaylmi::cli {
 namespace {
 
-using RowProducer = std::function<std::vector<ReproRow>(const ReproOptions&)>;
+namespace rp = reproduce;
 
-// Each analysis area adds its producer here.
-std::vector<std::pair<std::string, RowProducer>> producers() {
-  return {
-      {"teleop", teleop_rows},
-      {"sdplib", sdplib_rows},
-      {"receptance", receptance_rows},
-      {"placement", placement_rows},
-      {"statespace", statespace_rows},
-  };
-}
-
-void print_table(const std::vector<ReproRow>& rows) {
-  std::size_t wg = 5, wq = 8, wp = 9, wc = 8, ws = 6;
-  for (const auto& r : rows) {
-    wg = std::max(wg, r.group.size());
-    wq = std::max(wq, r.quantity.size());
-    wp = std::max(wp, r.published.size());
-    wc = std::max(wc, r.computed.size());
-    ws = std::max(ws, r.status.size());
+nlohmann::json rows_json(const std::vector<GroupRows>& groups) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const auto& g : groups) {
+    for (const auto& r : g.rows) {
+      j.push_back({{"group", r.group},
+                   {"quantity", r.quantity},
+                   {"published", r.published},
+                   {"computed", r.computed},
+                   {"status", rp::status_label(r)},
+                   {"seconds", r.seconds},
+                   {"note", r.note}});
+    }
   }
-  fmt::print("{:<{}}  {:<{}}  {:>{}}  {:>{}}  {:<{}}  {:>9}  {}\n", "group", wg, "quantity", wq,
-             "published", wp, "computed", wc, "status", ws, "time [s]", "note");
-  fmt::print("{}\n", std::string(wg + wq + wp + wc + ws + 9 + 14, '-'));
-  for (const auto& r : rows) {
-    fmt::print("{:<{}}  {:<{}}  {:>{}}  {:>{}}  {:<{}}  {:>9.3f}  {}\n", r.group, wg, r.quantity,
-               wq, r.published, wp, r.computed, wc, r.status, ws, r.seconds, r.note);
-  }
+  return j;
 }
 
 }  // namespace
@@ -55,47 +44,40 @@ void register_reproduce(CLI::App& app) {
     std::string json;
     std::vector<std::string> only;
     bool quick = false;
+    bool verbose = false;
   };
   auto opts = std::make_shared<Options>();
-  add_json_option(cmd, opts->json, "the table");
-  std::vector<std::string> groups;
-  for (const auto& [name, produce] : producers()) groups.push_back(name);
+  add_json_option(cmd, opts->json, "the table (with each row's note)");
+  std::vector<std::string> names;
+  for (const auto& g : rp::groups()) names.push_back(g.name);
   cmd->add_option("--only", opts->only, "Run only these groups (e.g. sdplib)")
-      ->check(CLI::IsMember(groups));
+      ->check(CLI::IsMember(names));
   cmd->add_flag("--quick", opts->quick, "A smaller, faster set (smoke test)");
+  cmd->add_flag("--verbose", opts->verbose,
+                "After the table, list each row's status with its reason and its note");
   cmd->callback([opts] {
-    ReproOptions ro;
-    ro.quick = opts->quick;
-    std::vector<ReproRow> rows;
-    for (const auto& [name, produce] : producers()) {
-      if (!opts->only.empty() &&
-          std::find(opts->only.begin(), opts->only.end(), name) == opts->only.end()) {
-        continue;
+    run_command("reproduce", opts->json, [&](nlohmann::json& out) {
+      rp::Options ro;
+      ro.quick = opts->quick;
+      std::vector<GroupRows> groups;
+      for (const auto& g : rp::groups()) {
+        if (!opts->only.empty() &&
+            std::find(opts->only.begin(), opts->only.end(), g.name) == opts->only.end()) {
+          continue;
+        }
+        groups.push_back({g.name, g.rows(ro)});
       }
-      auto part = produce(ro);
-      rows.insert(rows.end(), part.begin(), part.end());
-    }
-    print_table(rows);
-    const auto failed = std::count_if(rows.begin(), rows.end(), [](const ReproRow& r) {
-      return r.status == "failed";
+      fmt::print("{}", format_table(groups));
+      if (opts->verbose) fmt::print("\n{}", format_listing(groups));
+      int failed = 0;
+      for (const auto& g : groups) failed += rp::tally(g.rows).failed;
+      if (!opts->json.empty()) out = rows_json(groups);
+      if (failed > 0) {
+        fmt::print("{} row(s) failed\n", failed);
+        return static_cast<int>(kExitFailure);
+      }
+      return static_cast<int>(kExitOk);
     });
-    if (!opts->json.empty()) {
-      nlohmann::json j = nlohmann::json::array();
-      for (const auto& r : rows) {
-        j.push_back({{"group", r.group},
-                     {"quantity", r.quantity},
-                     {"published", r.published},
-                     {"computed", r.computed},
-                     {"status", r.status},
-                     {"seconds", r.seconds},
-                     {"note", r.note}});
-      }
-      write_json(opts->json, j);
-    }
-    if (failed > 0) {
-      fmt::print("{} row(s) failed\n", failed);
-      throw CLI::RuntimeError(kExitFailure);
-    }
   });
 }
 

@@ -11,16 +11,16 @@
 #include <problems/teleoperation/lmi_data.hpp>
 #include <problems/teleoperation/teleoperation_problem.hpp>
 
-#include "reproduce_rows.hpp"
+#include "reproduce/groups.hpp"
 
-namespace delaylmi::cli {
+namespace delaylmi::reproduce {
 namespace {
 
 namespace dl = analysis::delay;
 namespace tp = problems::teleoperation;
 
-constexpr const char* kNotReproducible =
-    "not reproducible from the printed theorem (docs/teleoperation.md §6)";
+constexpr const char* kNotReproducibleReason =
+    "from the printed theorem (docs/teleoperation.md §6)";
 
 // Which kind of certificate a number rests on.
 std::string evidence(const dl::DelayTest& t) {
@@ -32,8 +32,8 @@ std::string evidence(const dl::DelayTest& t) {
 
 }  // namespace
 
-std::vector<ReproRow> teleop_rows(const ReproOptions& options) {
-  std::vector<ReproRow> rows;
+std::vector<Row> teleop_rows(const Options& options) {
+  std::vector<Row> rows;
   const auto t_data = std::chrono::steady_clock::now();
   const tp::LmiDataWithBounds lmi = tp::lmi_data(tp::paper_teleoperation());
   (void)seconds_since(t_data);
@@ -50,23 +50,25 @@ std::vector<ReproRow> teleop_rows(const ReproOptions& options) {
     o.strictness.epsilon = eps;
     const auto t0 = std::chrono::steady_clock::now();
     const dl::MaxDelayResult r = dl::max_delay(lmi.data, o, b);
-    ReproRow row;
+    Row row;
     row.group = "teleoperation";
     row.quantity = quantity;
     row.published = published;
     row.computed = r.found ? fmt::format("{:.4f} s", r.max_delay) : "failed";
     row.seconds = seconds_since(t0);
     if (!r.found) {
-      row.status = "failed";
+      row.status = Status::kFailed;
       row.note = r.message;
     } else if (paper_mode && lemma == dl::Lemma::kClassical) {
       // The paper-matching mode: 1.3990 ± 0.0010 s (the bound is defined to ±1e-3 s).
-      row.status =
-          std::abs(r.max_delay - 1.3990) <= 1e-3 + b.tolerance ? "ok (paper mode)" : "differs";
+      const bool ok = std::abs(r.max_delay - 1.3990) <= 1e-3 + b.tolerance;
+      row.status = ok ? Status::kOk : Status::kDiffers;
+      if (ok) row.reason = "(paper mode)";
       row.note = "epsilon = 1e-6 strictness boundary: an artifact of the margin "
                  "(docs/teleoperation.md §6); " + evidence(r.at_bound);
     } else {
-      row.status = kNotReproducible;
+      row.status = Status::kNotReproducible;
+      row.reason = kNotReproducibleReason;
       row.note =
           paper_mode
               ? "paper mode (epsilon = 1e-6) gives the same bound for both lemmas; " +
@@ -90,12 +92,13 @@ std::vector<ReproRow> teleop_rows(const ReproOptions& options) {
     o.lemma = lemma;
     const auto t0 = std::chrono::steady_clock::now();
     const dl::DoaResult r = dl::domain_of_attraction(lmi.data, delay, o);
-    ReproRow row;
+    Row row;
     row.group = "teleoperation";
     row.quantity = quantity;
     row.published = published;
     row.computed = r.certified ? fmt::format("{:.4f}", r.delta_max) : "failed";
-    row.status = r.certified ? kNotReproducible : "failed";
+    row.status = r.certified ? Status::kNotReproducible : Status::kFailed;
+    if (r.certified) row.reason = kNotReproducibleReason;
     row.note = !r.certified ? r.message
                : r.delta_max_proved
                    ? fmt::format("proved: delta_max >= {:.6f} (every LMI proved at the point); the "
@@ -112,4 +115,4 @@ std::vector<ReproRow> teleop_rows(const ReproOptions& options) {
   return rows;
 }
 
-}  // namespace delaylmi::cli
+}  // namespace delaylmi::reproduce

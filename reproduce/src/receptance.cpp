@@ -19,9 +19,9 @@
 #include "analysis/receptance/robust_design.hpp"
 #include "analysis/receptance/spectrum.hpp"
 #include "problems/flexarm/flexarm.hpp"
-#include "reproduce_rows.hpp"
+#include "reproduce/groups.hpp"
 
-namespace delaylmi::cli {
+namespace delaylmi::reproduce {
 namespace {
 
 namespace rc = analysis::receptance;
@@ -131,15 +131,15 @@ std::vector<std::complex<double>> parse_published_roots(const std::string& text)
   return out;
 }
 
-std::vector<ReproRow> receptance_rows(const ReproOptions& options) {
-  std::vector<ReproRow> rows;
-  const auto timed = [&](const std::function<ReproRow()>& f) {
+std::vector<Row> receptance_rows(const Options& options) {
+  std::vector<Row> rows;
+  const auto timed = [&](const std::function<Row()>& f) {
     const auto t0 = std::chrono::steady_clock::now();
-    ReproRow r;
+    Row r;
     try {
       r = f();
     } catch (const std::exception& e) {
-      r.status = "failed";
+      r.status = Status::kFailed;
       r.computed = "-";
       r.note = e.what();
     }
@@ -155,12 +155,12 @@ std::vector<ReproRow> receptance_rows(const ReproOptions& options) {
                              const std::string& published,
                              const rc::Spectrum& s,
                              const std::string& verdict) {
-    ReproRow r;
+    Row r;
     r.quantity = quantity;
     r.published = published;
     const RootMatch m = match(parse_published_roots(published), s);
     r.computed = show_roots(s) + "; " + verdict;
-    r.status = (m.worst <= 1 && s.count_verified()) ? "ok" : "differs";
+    r.status = (m.worst <= 1 && s.count_verified()) ? Status::kOk : Status::kDiffers;
     r.note = fmt::format(
         "{} roots in Re s > -20 (argument principle {}); max |Δ| = {:.3f}",
         s.count(),
@@ -176,7 +176,7 @@ std::vector<ReproRow> receptance_rows(const ReproOptions& options) {
   };
 
   timed([&] {
-    ReproRow r;
+    Row r;
     r.quantity = "open-loop poles";
     r.published = ctx.data.open_loop_poles;
     std::vector<cd> p = rc::open_loop_poles(ctx.system);
@@ -190,7 +190,7 @@ std::vector<ReproRow> receptance_rows(const ReproOptions& options) {
       for (const cd x : p) best = std::min(best, std::abs(x - q));
       worst = std::max(worst, best / (2e-3 * std::abs(q) + 2e-3));
     }
-    r.status = worst <= 1 ? "ok" : "differs";
+    r.status = worst <= 1 ? Status::kOk : Status::kDiffers;
     r.note = "m1 = 0.030 and c22 = 3.0e-4 recovered (spec §1); mode 2 is 0.05 % off the paper's";
     return r;
   });
@@ -200,14 +200,14 @@ std::vector<ReproRow> receptance_rows(const ReproOptions& options) {
     const std::string tcn = fmt::format("TC{}", n);
     const rc::Assignment a = rc::assign(ctx.receptance, ctx.delays, tc.poles);
     timed([&] {
-      ReproRow r;
+      Row r;
       r.quantity = tcn + " k0 = [f0; g0]";
       r.published = tc.k0_printed;
       r.computed = show_gain(a.k0, 6);
       const Eigen::VectorXd pub =
           Eigen::Map<const Eigen::VectorXd>(tc.k0.data(), static_cast<Eigen::Index>(tc.k0.size()));
       const double d = (a.k0 - pub).cwiseAbs().maxCoeff();
-      r.status = d <= 1e-4 + 1e-12 ? "ok" : "differs";  // ±1 unit of the 4th decimal
+      r.status = d <= 1e-4 + 1e-12 ? Status::kOk : Status::kDiffers;  // ±1 unit of the 4th decimal
       r.note = fmt::format("max |Δ| = {:.1e} (printed to 4 decimals)", d);
       return r;
     });
@@ -235,18 +235,19 @@ std::vector<ReproRow> receptance_rows(const ReproOptions& options) {
         const Eigen::Vector2d f(tc.k[0], tc.k[1]);
         const Eigen::VectorXd g = G.rightCols(2).lu().solve(a.system.y - G.leftCols(2) * f);
         k.tail(2) = g;
-        ReproRow r;
+        Row r;
         r.quantity = tcn + " robust g (from G k = y)";
         r.published = tc.k_printed;
         r.computed = fmt::format("g = {}", show_gain(g, 4));
-        r.status = "not reproducible (spec §6: g garbled)";
+        r.status = Status::kNotReproducible;
+        r.reason = "(spec §6: g garbled)";
         r.note = "g completed from the assignment with the published f";
         return r;
       });
     }
     timed([&] {
       const rc::Robustness rob = rc::robustness(ctx.report, k, tc.ms);
-      ReproRow r;
+      Row r;
       r.quantity = tcn + " Ms of the published k";
       r.published = fmt::format("{} (target)", tc.ms);
       r.computed = fmt::format("{:.4f}; crossings {}, winding {}",
@@ -254,8 +255,8 @@ std::vector<ReproRow> receptance_rows(const ReproOptions& options) {
                                rob.crossings_ok ? "ok" : "violated",
                                rob.winding);
       r.status = std::abs(rob.ms - tc.ms) <= 1e-3 * tc.ms && rob.crossings_ok && rob.winding == 0
-                     ? "ok"
-                     : "differs";
+                     ? Status::kOk
+                     : Status::kDiffers;
       r.note = "k printed to 4 decimals";
       return r;
     });
@@ -266,11 +267,11 @@ std::vector<ReproRow> receptance_rows(const ReproOptions& options) {
     });
     timed([&] {
       const rc::Spectrum s = spectrum(k);
-      ReproRow r;
+      Row r;
       r.quantity = tcn + " closed-loop modes with k";
       r.published = tc.modes_k;
       r.computed = modes(s);
-      r.status = "differs";
+      r.status = Status::kDiffers;
       r.note =
           "from the computed roots; the paper's damping ratios are rounded differently (spec §6)";
       return r;
@@ -287,7 +288,7 @@ std::vector<ReproRow> receptance_rows(const ReproOptions& options) {
         ds.seed = 1;
         const rc::Design d = rc::design_robust_gain(ctx.receptance, ctx.delays, a, kind, ds);
         const rc::Spectrum s = spectrum(d.k);
-        ReproRow r;
+        Row r;
         r.quantity = fmt::format("{} robust design ({}, seed 1)", tcn, rc::to_string(kind));
         r.published = fmt::format("Ms = {}, stable", tc.ms);
         r.computed = fmt::format("Ms = {:.5f}, {}; k = {}; roots {}",
@@ -295,7 +296,7 @@ std::vector<ReproRow> receptance_rows(const ReproOptions& options) {
                                  s.stable() ? "stable" : "unstable",
                                  show_gain(d.k, 4),
                                  show_roots(s));
-        r.status = d.target_met && s.stable() ? "ok" : "failed";
+        r.status = d.target_met && s.stable() ? Status::kOk : Status::kFailed;
         r.note = fmt::format("{} evaluations; k is not unique (a 1-D curve, spec §4)",
                              d.outcome.evaluations);
         return r;
@@ -306,18 +307,18 @@ std::vector<ReproRow> receptance_rows(const ReproOptions& options) {
     const rc::Assignment a =
         rc::assign(ctx.receptance, rc::Delays{0, 0}, ctx.data.delay_neglecting_poles);
     const rc::Spectrum s = spectrum(a.k0);
-    ReproRow r;
+    Row r;
     r.quantity = "delay-neglecting full design (TC1 poles, tau = 0)";
     r.published = ctx.data.delay_neglecting_published;
     r.computed = fmt::format("k = {}; rightmost {}: {}",
                              show_gain(a.k0, 4),
                              show_root(s.roots.front().s),
                              s.stable() ? "stable" : "unstable");
-    r.status = s.stable() ? "differs" : "ok";
+    r.status = s.stable() ? Status::kDiffers : Status::kOk;
     r.note = "Sec. 4.2.1 remark";
     return r;
   });
   return rows;
 }
 
-}  // namespace delaylmi::cli
+}  // namespace delaylmi::reproduce

@@ -23,9 +23,9 @@
 #include <problems/arm_joint/dc_motor_joint.hpp>
 #include <problems/arm_joint/table_tennis_arm.hpp>
 
-#include "reproduce_rows.hpp"
+#include "reproduce/groups.hpp"
 
-namespace delaylmi::cli {
+namespace delaylmi::reproduce {
 namespace {
 
 namespace ss = analysis::statespace;
@@ -62,12 +62,16 @@ class Rows {
             const std::vector<double>& computed,
             const std::string& note,
             double seconds) {
-    ReproRow r{group_, quantity, "", "", "ok", seconds, note};
-    if (computed.size() != published.size()) r.status = "failed";
+    Row r{group_, quantity, "", "", Status::kOk, "", seconds, note};
+    if (computed.size() != published.size()) r.status = Status::kFailed;
     for (std::size_t i = 0; i < published.size() && i < computed.size(); ++i) {
-      r.published += (i ? ", " : "") + published[i].text;
-      r.computed += (i ? ", " : "") + format_like(published[i], computed[i]);
-      if (!published[i].matches(computed[i])) r.status = "differs";
+      if (i > 0) {
+        r.published += ", ";
+        r.computed += ", ";
+      }
+      r.published += published[i].text;
+      r.computed += format_like(published[i], computed[i]);
+      if (!published[i].matches(computed[i])) r.status = Status::kDiffers;
     }
     rows_.push_back(std::move(r));
   }
@@ -78,7 +82,7 @@ class Rows {
              const std::vector<Complex>& computed,
              const std::string& note,
              double seconds) {
-    ReproRow r{group_, quantity, "", "", "ok", seconds, note};
+    Row r{group_, quantity, "", "", Status::kOk, "", seconds, note};
     for (std::size_t i = 0; i < published.size(); ++i) {
       const Complex want(published[i].re.value, published[i].im.value);
       const Complex* best = nullptr;
@@ -90,13 +94,13 @@ class Rows {
       const bool pair = published[i].im.value != 0;
       r.published += sep + published[i].re.text + (pair ? "±" + published[i].im.text + "i" : "");
       if (best == nullptr) {
-        r.status = "failed";
+        r.status = Status::kFailed;
         continue;
       }
       r.computed += sep + format_like(published[i].re, best->real()) +
                     (pair ? "±" + format_like(published[i].im, best->imag()) + "i" : "");
       if (!published[i].re.matches(best->real()) || !published[i].im.matches(best->imag()))
-        r.status = "differs";
+        r.status = Status::kDiffers;
     }
     rows_.push_back(std::move(r));
   }
@@ -104,16 +108,17 @@ class Rows {
   void note_only(const std::string& quantity,
                  const std::string& published,
                  const std::string& computed,
-                 const std::string& status,
+                 Status status,
+                 const std::string& reason,
                  const std::string& note) {
-    rows_.push_back({group_, quantity, published, computed, status, 0, note});
+    rows_.push_back({group_, quantity, published, computed, status, reason, 0, note});
   }
 
-  std::vector<ReproRow> take() { return std::move(rows_); }
+  std::vector<Row> take() { return std::move(rows_); }
 
  private:
   std::string group_;
-  std::vector<ReproRow> rows_;
+  std::vector<Row> rows_;
 };
 
 template <typename F>
@@ -212,7 +217,8 @@ void arm_rows(Rows& rows) {
   rows.note_only("Phi_open, Phi_alocacao, Phi_LQ (36 entries each)",
                  "-",
                  "computable (expm)",
-                 "not compared",
+                 Status::kNotCompared,
+                 "",
                  "the 108 printed entries are not copied in the spec");
 
   ss::PlacementResult k98, k981;
@@ -285,7 +291,8 @@ void arm_rows(Rows& rows) {
   rows.note_only("sizing: 1.18 m/s within 0.018 s, < 30 cm",
                  "1.18, 0.018, 0.30",
                  "-",
-                 "not reproducible (spec §3.8)",
+                 Status::kNotReproducible,
+                 "(spec §3.8)",
                  "read off a figure whose case is unclear");
 }
 
@@ -440,8 +447,8 @@ void joint_rows(Rows& rows) {
 
 }  // namespace
 
-std::vector<ReproRow> statespace_rows(const ReproOptions& /*options*/) {
-  std::vector<ReproRow> out;
+std::vector<Row> statespace_rows(const Options& /*options*/) {
+  std::vector<Row> out;
   for (const auto& [group, produce] :
        {std::pair<std::string, std::function<void(Rows&)>>{"arm (statespace)", arm_rows},
         {"joint (statespace)", joint_rows}}) {
@@ -449,7 +456,7 @@ std::vector<ReproRow> statespace_rows(const ReproOptions& /*options*/) {
     try {
       produce(rows);
     } catch (const std::exception& e) {
-      rows.note_only("(computation)", "-", "-", "failed", e.what());
+      rows.note_only("(computation)", "-", "-", Status::kFailed, "", e.what());
     }
     auto part = rows.take();
     out.insert(out.end(), part.begin(), part.end());
@@ -457,4 +464,4 @@ std::vector<ReproRow> statespace_rows(const ReproOptions& /*options*/) {
   return out;
 }
 
-}  // namespace delaylmi::cli
+}  // namespace delaylmi::reproduce

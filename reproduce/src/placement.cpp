@@ -18,9 +18,9 @@
 #include "analysis/receptance/loop_gain.hpp"
 #include "analysis/receptance/spectrum.hpp"
 #include "problems/flexarm/flexarm.hpp"
-#include "reproduce_rows.hpp"
+#include "reproduce/groups.hpp"
 
-namespace delaylmi::cli {
+namespace delaylmi::reproduce {
 namespace {
 
 namespace rc = analysis::receptance;
@@ -35,8 +35,8 @@ struct SpecReference {
 
 }  // namespace
 
-std::vector<ReproRow> placement_rows(const ReproOptions& options) {
-  std::vector<ReproRow> rows;
+std::vector<Row> placement_rows(const Options& options) {
+  std::vector<Row> rows;
   const auto data = flexarm::builtin_data();
   const rc::SecondOrderSystem plant = flexarm::model(data);
   const rc::Delays delays = flexarm::delays(data);
@@ -60,13 +60,14 @@ std::vector<ReproRow> placement_rows(const ReproOptions& options) {
       const auto t0 = std::chrono::steady_clock::now();
       const pl::AnalysisReport r = pl::analyse(model, k_pub, {});
       const double spec_mu = tc == 1 ? 0.1022 : 0.1283;
-      ReproRow row{group,
+      Row row{group,
                    "margin mu of the published robust k, orders (2,1)",
                    "-",
                    r.margin ? fmt::format("{:.4f}", *r.margin) : "failed",
                    r.certified() && r.margin && std::abs(*r.margin - spec_mu) <= 2e-4
-                       ? "ok"
-                       : "differs",
+                       ? Status::kOk
+                       : Status::kDiffers,
+                   "",
                    seconds_since(t0),
                    fmt::format("certified: {}; spec §4: {:.4f}", r.certified(), spec_mu)};
       rows.push_back(row);
@@ -77,11 +78,13 @@ std::vector<ReproRow> placement_rows(const ReproOptions& options) {
     const auto t_pub = std::chrono::steady_clock::now();
     const pl::DecayRateReport d_pub = pl::max_certified_decay_rate(model, k_pub, {});
     const rc::Robustness rob_pub = rc::robustness(grid, k_pub, t.ms);
+    const bool lower = d_pub.alpha && *d_pub.alpha < pub_decay;
     rows.push_back({group,
                     "certified decay rate of the paper's robust k, (2,1)",
                     fmt::format("decay {:.3f} 1/s (from its roots)", pub_decay),
                     d_pub.alpha ? fmt::format("{:.4f} 1/s certified", *d_pub.alpha) : "none",
-                    d_pub.alpha && *d_pub.alpha < pub_decay ? "ok (lower bound)" : "differs",
+                    lower ? Status::kOk : Status::kDiffers,
+                    lower ? "(lower bound)" : "",
                     seconds_since(t_pub),
                     fmt::format("spec §5: {} 1/s; Ms of this k {:.3f}",
                                 tc == 1 ? "4.737" : "3.835",
@@ -106,7 +109,8 @@ std::vector<ReproRow> placement_rows(const ReproOptions& options) {
          "LMI design: certified alpha / true decay rate",
          fmt::format("paper's robust k: decay {:.3f} 1/s", pub_decay),
          fmt::format("{:.4f} / {:.4f} 1/s", alpha, decay),
-         confirmed ? "ok (certified, spectrum agrees)" : "failed",
+         confirmed ? Status::kOk : Status::kFailed,
+         confirmed ? "(certified, spectrum agrees)" : "",
          seconds,
          fmt::format("orders ({},{}), {} iterations, {} SDPs; |Gk - y| = {:.1e}; spec §6.3: "
                      "{:.3f} / {:.3f}",
@@ -121,7 +125,8 @@ std::vector<ReproRow> placement_rows(const ReproOptions& options) {
                     "LMI design: Ms (not imposed)",
                     fmt::format("paper's target {:g}", t.ms),
                     fmt::format("{:.3f}", rob.ms),
-                    rob.ms <= t.ms ? "ok (meets the target)" : "differs (above the target)",
+                    rob.ms <= t.ms ? Status::kOk : Status::kDiffers,
+                    rob.ms <= t.ms ? "(meets the target)" : "(above the target)",
                     0,
                     fmt::format("spec §6.3: {:.3f}; the paper's robust k has Ms {:.3f}",
                                 ref.ms,
@@ -145,7 +150,8 @@ std::vector<ReproRow> placement_rows(const ReproOptions& options) {
          fmt::format("paper's robust k: Ms {:.3f} / {:.4f} 1/s certified", rob_pub.ms,
                      d_pub.alpha.value_or(std::nan(""))),
          fmt::format("{:.3f} / {:.4f} 1/s", robm.ms, alpha_m),
-         ok_m ? "ok (meets the target, certified)" : "differs",
+         ok_m ? Status::kOk : Status::kDiffers,
+         ok_m ? "(meets the target, certified)" : "",
          seconds_since(t_ms),
          fmt::format("Ms phase at alpha_fix {:.4f}: {}; true decay {:.4f}; {} iterations, {} SDPs "
                      "(not in the spec's reference runs)",
@@ -158,4 +164,4 @@ std::vector<ReproRow> placement_rows(const ReproOptions& options) {
   return rows;
 }
 
-}  // namespace delaylmi::cli
+}  // namespace delaylmi::reproduce
