@@ -75,6 +75,7 @@ add_subdirectory(lmi)
 add_subdirectory(analysis)
 add_subdirectory(problems)
 add_subdirectory(sweep)
+add_subdirectory(reproduce)
 add_subdirectory(cli)
 
 if(DELAYLMI_BUILD_TESTS)

@@ -9,7 +9,6 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
-#include <new>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -28,6 +27,7 @@
 #include "commands/commands.hpp"
 #include "commands/gain_report.hpp"
 #include "commands/json_file.hpp"
+#include "commands/run_command.hpp"
 #include "lmi/solve.hpp"
 #include "problems/flexarm/receptance_problem.hpp"
 
@@ -64,7 +64,7 @@ json root_json(const GainReport& g) {
   return json{s.real(), s.imag()};
 }
 
-int run(const std::string& file, const std::string& json_path, const Overrides& ov) {
+int run(const std::string& file, const std::string& json_path, const Overrides& ov, json& result) {
   auto p = problems::flexarm::load_receptance_problem(file);
   if (!p.plant) {
     throw rc::InvalidInput(fmt::format(
@@ -178,7 +178,7 @@ int run(const std::string& file, const std::string& json_path, const Overrides& 
       fmt::print("  Ms phase (iterations marked *, at alpha_fix = {:.4f}, maximising the distance "
                  "to -1): {}{}\n",
                  *s.ms_phase_alpha,
-                 s.ms_phase_stop,
+                 s.ms_phase_stop ? pl::to_string(*s.ms_phase_stop) : "not run",
                  first == s.history.end()
                      ? std::string()
                      : fmt::format("; min |1 + L| {:.4f} (Ms {:.4f}) after iteration {}",
@@ -187,7 +187,7 @@ int run(const std::string& file, const std::string& json_path, const Overrides& 
                                    s.history.back().iteration));
     }
     fmt::print("  stop: {}; {} iterations, {} SDPs, {:.2f} s\n\n",
-               s.stop_reason,
+               pl::to_string(s.stop_reason),
                s.iterations,
                s.sdps,
                s.seconds);
@@ -343,15 +343,15 @@ int run(const std::string& file, const std::string& json_path, const Overrides& 
            {"iterations", s.iterations},
            {"sdps", s.sdps},
            {"seconds", s.seconds},
-           {"stop_reason", s.stop_reason},
+           {"stop_reason", pl::to_string(s.stop_reason)},
            {"ms_phase_alpha", s.ms_phase_alpha ? json(*s.ms_phase_alpha) : json(nullptr)},
-           {"ms_phase_stop", s.ms_phase_stop},
+           {"ms_phase_stop", s.ms_phase_stop ? pl::to_string(*s.ms_phase_stop) : ""},
            {"history", history},
            {"k0_analysis", gain_json(g0)},
            {"k_analysis", gain_json(gk)},
            {"checks", checks},
            {"delay_scale", delay_scale}};
-  write_json(json_path, out);
+  result = std::move(out);
   return ok ? kExitOk : kExitFailure;
 }
 
@@ -379,17 +379,8 @@ void register_place(CLI::App& app) {
   cmd->add_flag("--delay-scale,!--no-delay-scale", opts->ov.delay_scale,
                 "Certified delay-scale interval of the design (spec section 5; on by default)");
   cmd->callback([opts] {
-    int code = kExitOk;
-    try {
-      code = run(opts->file, opts->json, opts->ov);
-    } catch (const std::invalid_argument& e) {
-      fmt::print(stderr, "error: {}\n", e.what());
-      throw CLI::RuntimeError(kExitInvalidInput);
-    } catch (const std::bad_alloc&) {
-      fmt::print(stderr, "error: place {}: out of memory\n", opts->file);
-      throw CLI::RuntimeError(kExitFailure);
-    }
-    if (code != kExitOk) throw CLI::RuntimeError(code);
+    run_command("place " + opts->file, opts->json,
+                [&](json& result) { return run(opts->file, opts->json, opts->ov, result); });
   });
 }
 

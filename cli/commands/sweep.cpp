@@ -15,6 +15,7 @@
 #include "blas_threads.hpp"
 #include "commands/commands.hpp"
 #include "commands/json_file.hpp"
+#include "commands/run_command.hpp"
 
 namespace delaylmi::cli {
 namespace {
@@ -71,7 +72,7 @@ void print_table(const sweep::SweepSpec& spec, const sweep::RunSummary& s) {
   }
 }
 
-int run(const SweepOptions& o) {
+int run(const SweepOptions& o, nlohmann::json& j) {
   const sweep::SweepSpec spec = sweep::load_sweep(o.file);
   // One OpenBLAS thread per worker: the workers are the parallelism.
   if (const std::string why = set_blas_threads(1); !why.empty()) {
@@ -124,7 +125,6 @@ int run(const SweepOptions& o) {
                bad, o.out.empty() ? "" : fmt::format("; results in {}", o.out));
   }
   if (!o.json.empty()) {
-    nlohmann::json j;
     j["command"] = std::string(sweep::to_string(spec.command));
     j["file"] = o.file;
     nlohmann::json axes = nlohmann::json::array();
@@ -137,7 +137,6 @@ int run(const SweepOptions& o) {
     nlohmann::json points = nlohmann::json::array();
     for (const auto& r : s.points) points.push_back(point_json(spec, r));
     j["points"] = points;
-    write_json(o.json, j);
   }
   return kExitOk;
 }
@@ -158,20 +157,7 @@ void register_sweep(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   add_json_option(cmd, o->json, "every point of the sweep");
   cmd->add_flag("--quiet", o->quiet, "Print nothing but errors (and --json -)");
-  cmd->callback([o] {
-    try {
-      run(*o);
-    } catch (const std::invalid_argument& e) {
-      fmt::print(stderr, "error: {}\n", e.what());
-      throw CLI::RuntimeError(kExitInvalidInput);
-    } catch (const std::bad_alloc&) {
-      fmt::print(stderr, "error: sweep: out of memory\n");
-      throw CLI::RuntimeError(kExitFailure);
-    } catch (const std::runtime_error& e) {
-      fmt::print(stderr, "error: {}\n", e.what());
-      throw CLI::RuntimeError(kExitFailure);
-    }
-  });
+  cmd->callback([o] { run_command("sweep", o->json, [o](nlohmann::json& j) { return run(*o, j); }); });
 }
 
 }  // namespace delaylmi::cli
