@@ -1,4 +1,4 @@
-// The LMIs of spec lk_teleoperation.md §2-§5, written block by block as tabulated there.
+// The LMIs of docs/teleoperation.md §2-§3, written block by block as tabulated there.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -190,7 +190,7 @@ Model build(const TeleoperationLmiData& data,
     }
   }
 
-  // LMI (8): the lemma's condition (with R̃ − X, the sound sign; spec §3.2).
+  // LMI (8): the lemma's condition (with R̃ − X, the sound sign; docs/teleoperation.md §2).
   if (o.lemma == Lemma::kImproved) {
     p.add("lmi8a", lmi::block_matrix({{Rt - *X1, -*Y1}, {lmi::star, Rt}}) >= 0.0);
     p.add("lmi8b", lmi::block_matrix({{Rt, -*Y2}, {lmi::star, Rt - *X2}}) >= 0.0);

@@ -1,4 +1,5 @@
-// The analysis LMI of spec belotti_lmi_placement.md §2–§3.5, block by block as written there.
+// The analysis LMI of docs/lmi-placement.md §2–§3.5, block by block as written there (the §
+// below are that page's).
 #include <algorithm>
 #include <chrono>
 #include <cmath>

@@ -1,4 +1,4 @@
-// The certified delay-scale interval of spec belotti_lmi_placement.md §5.
+// The certified delay-scale interval of docs/lmi-placement.md §3.7.
 #include <algorithm>
 #include <chrono>
 #include <cmath>

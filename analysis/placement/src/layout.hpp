@@ -1,6 +1,6 @@
 #pragma once
-// Internal to analysis/placement: the selectors, derived rows and block formulas of spec
-// belotti_lmi_placement.md §3.1–§3.3 (direct form) and §6.1 (Finsler form), shared by the
+// Internal to analysis/placement: the selectors, derived rows and block formulas of
+// docs/lmi-placement.md §3.1–§3.3 (direct form) and §4.1 (Finsler form), shared by the
 // analysis LMI and the synthesis. Not installed; include only from analysis/placement/src.
 
 #include <vector>
@@ -39,7 +39,7 @@ struct Layout {
   Index slot_g = 0;       // block of x(t − hg) in ξ
   double weight_f = 1;    // e^{α τf}
   double weight_g = 1;    // e^{α τg}
-  bool finsler = false;   // ξ_d = [ẋ; ξ] (§6.1): every block shifted by n, Ā = E_ẋ
+  bool finsler = false;   // ξ_d = [ẋ; ξ] (§4.1): every block shifted by n, Ā = E_ẋ
 };
 
 /// n × dim selector of block `block` (blocks of size n).
@@ -58,7 +58,7 @@ MatrixXd velocity_row(const ScaledModel& model, const Layout& L, const VectorXd&
 /// dim × (dim + n): ξ = pad · ξ_d for ξ_d = [ẋ; ξ].
 MatrixXd finsler_pad(const Layout& L);
 
-/// §6.1: the layout over ξ_d = [ẋ; ξ], in which Φ_d (assemble_phi) is Φ with Ā replaced by the
+/// §4.1: the layout over ξ_d = [ẋ; ξ], in which Φ_d (assemble_phi) is Φ with Ā replaced by the
 /// selector E_ẋ; independent of k.
 Layout finsler_layout(const Layout& L);
 

@@ -1,4 +1,4 @@
-// The synthesis of spec belotti_lmi_placement.md §6: Finsler form, rank-one split, alternating
+// The synthesis of docs/lmi-placement.md §4: Finsler form, rank-one split, alternating
 // convex steps with decay-rate continuation and extrapolation, every accepted iterate verified.
 #include <algorithm>
 #include <chrono>
@@ -61,7 +61,7 @@ Split rank_one_split(const VectorXd& b) {
   return s;
 }
 
-// Step B (§6.1): the Finsler SDP at α with y = Y b fixed, over (P, S, R, Z, kr, t).
+// Step B (§4.1, §4.2): the Finsler SDP at α with y = Y b fixed, over (P, S, R, Z, kr, t).
 struct StepB {
   AnalysisReport analysis;  // margin t_B = −μ, certificate of the Finsler matrix at kr′
   VectorXd kr;              // kr′ (empty if the solver returned no point)
@@ -294,7 +294,7 @@ SynthesisReport synthesise(const ScaledModel& model,
     return distances(msd, kr).cwiseAbs().minCoeff();
   };
 
-  // Step 0: orders, then α := α*(k0) − back_off.
+  // Step 1 of §4.2: orders (§4.3), then α := α*(k0) − back_off.
   const auto alpha_star = [&](const LegendreOrders& orders) {
     AnalysisOptions a = ao;
     a.orders = orders;
@@ -538,7 +538,7 @@ SynthesisReport synthesise(const ScaledModel& model,
     }
   }
 
-  // Step 2: the final direct-form certificate, verified (§3.5).
+  // Step 4 of §4.2: the final direct-form certificate, verified (§3.5).
   rep.kr = kr;
   rep.k = gain(kr);
   rep.alpha = alpha;

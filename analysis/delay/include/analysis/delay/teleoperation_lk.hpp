@@ -6,15 +6,15 @@
 /// (classical Wirtinger reciprocally convex corollary), the maximum admissible delay by
 /// bisection and the domain-of-attraction estimate of Observation 2.
 ///
-/// Every block follows the reconstruction in the shared spec "lk_teleoperation.md" (§2-§5),
-/// which also explains why the published 1.4690 s / 1.3997 s / δmax = 1.0551 / 1.0161 are not
-/// what the printed theorem gives (§7, §11): with ε = 0 the certified bound is ≈ 4.00 s
+/// Every block follows docs/teleoperation.md (§2, §3), which also explains why the published
+/// 1.4690 s / 1.3997 s / δmax = 1.0551 / 1.0161 are not what the printed theorem gives (§6):
+/// with ε = 0 the certified bound is ≈ 4.00 s
 /// (total convention), and the baseline's 1.3997 s is the ε = 1e-6 strictness boundary
 /// ("paper mode", an artifact of the margin, not a property of the delay system).
 ///
-/// Soundness caveat (spec §11): LMI (9) bounds H·[q̇m, q̇s, e] only and leaves out the delayed
-/// velocity integrals inside the saturation argument, so a "certified" bound is certified for
-/// the LMIs as printed; reports say so.
+/// Soundness caveat (docs/teleoperation.md §6.4): LMI (9) bounds H·[q̇m, q̇s, e] only and leaves
+/// out the delayed velocity integrals inside the saturation argument, so a "certified" bound is
+/// certified for the LMIs as printed; reports say so.
 
 #include <array>
 #include <functional>
@@ -55,11 +55,11 @@ struct TeleoperationLmiData {
   void validate() const;
 };
 
-/// How strictness is decided (spec §5, §11).
+/// How strictness is decided (docs/teleoperation.md §3, §6.2).
 struct Strictness {
   /// A delay is feasible iff the verified margin t (max t with every strict LMI ⪰ t·I) is
   /// > epsilon (epsilon = 0: the certified ε = 0 test) or ≥ epsilon (epsilon > 0: the fixed-
-  /// margin test; 1e-6 is the paper mode of spec §11, an artifact).
+  /// margin test; 1e-6 is the paper mode of docs/teleoperation.md §6.2, an artifact).
   double epsilon = 0;
   /// Apply the margin to X1, X2 ⪰ t·I too (Theorem 1 lists them as positive definite).
   bool margin_on_X = true;
@@ -77,9 +77,10 @@ struct LkOptions {
   bool include_lmi9 = true;           // drop it only to reproduce variant G (19.99 s)
   bool independent_vertices = false;  // variant E: separate saturation vertex for each arm
   bool include_rho2 = false;          // Observation 2: δmax = 1/√(ω̄ + ϱm2 + ϱs2)
-  /// Solver and check tolerance. The margin near the bound is ~1e-10 (spec §5), so the
-  /// default asks the in-house solver for a relative gap and residuals of 1e-11 (the default
-  /// 1e-8 would leave t* uncertain by more than its value and the bound ~5e-3 s low).
+  /// Solver and check tolerance. The margin near the bound is ~1e-10 (docs/teleoperation.md
+  /// §3), so the default asks the in-house solver for a relative gap and residuals of 1e-11
+  /// (the default 1e-8 would leave t* uncertain by more than its value and the bound ~5e-3 s
+  /// low).
   lmi::SolveOptions solve = default_solve_options();
   [[nodiscard]] static lmi::SolveOptions default_solve_options();
 };
@@ -91,7 +92,7 @@ struct Delays {
 };
 [[nodiscard]] Delays delays_for(double reported, DelayConvention c);
 
-/// One feasibility SDP (margin form, spec §5) at one delay.
+/// One feasibility SDP (margin form, docs/teleoperation.md §3) at one delay.
 struct DelayTest {
   Delays delays;
   bool feasible = false;  // the verdict LkOptions::decide_on chose
@@ -121,9 +122,9 @@ struct DelayTest {
                                    const LkOptions& options);
 
 /// The margin-form problem itself (for export, benchmarks and tests): maximise t subject to
-/// the LMIs at the given delays. Variables are named as in the spec (W, Z, R, Rm, Rs, X1, X2,
-/// Y1, Y2 or Y, Hkm, Hks, Ham, Has, t); constraints "lmi10[D=..,ddot=..,alpha=..]", "lmi8a",
-/// "lmi8b", "lmi9[master,i]", "W_pos", ...
+/// the LMIs at the given delays. Variables are named as in docs/teleoperation.md §2 (W, Z, R,
+/// Rm, Rs, X1, X2, Y1, Y2 or Y, Hkm, Hks, Ham, Has, t); constraints
+/// "lmi10[D=..,ddot=..,alpha=..]", "lmi8a", "lmi8b", "lmi9[master,i]", "W_pos", ...
 [[nodiscard]] lmi::Problem margin_problem(const TeleoperationLmiData& data,
                                           const Delays& d,
                                           const LkOptions& options);

@@ -2,13 +2,13 @@
 /// \file
 /// Certified stability of the delayed closed loop u = fᵀq̇(t − τf) + gᵀq(t − τg) of
 /// M q̈ + C q̇ + K q = B u for a fixed gain k = [f; g], by the segmented Bessel–Legendre
-/// Lyapunov–Krasovskii LMI of spec belotti_lmi_placement.md §2–§3:
+/// Lyapunov–Krasovskii LMI of docs/lmi-placement.md §2–§3 (the § below are that page's):
 ///  - ScaledModel: modal coordinates with time scaling T (§2);
 ///  - analyse(): the analysis SDP of §3.4 (min t, μ = −t) of Legendre orders (N1, N2), then
 ///    the a-posteriori certificate of §3.5 rebuilt in double precision from the returned
 ///    P, S_j, R_j (S_j, R_j projected onto the PSD cone): "certified" means only that check;
 ///  - the decay-rate version (every root Re s < −α, §2 "Decay rate") and a bisection for the
-///    largest certified α (§6.2 step 0).
+///    largest certified α (§4.2 step 1).
 
 #include <optional>
 #include <string>
@@ -23,7 +23,7 @@ namespace delaylmi::analysis::placement {
 
 using Eigen::Index;
 
-/// The model of spec §2 in scaled time t′ = t/T and modal state x_s = [η; v], q = Φη,
+/// The model of §2 in scaled time t′ = t/T and modal state x_s = [η; v], q = Φη,
 /// v = T η̇:  x_s′ = A0 x_s + b [kᵀWf x_s(t′ − hf) + kᵀWg x_s(t′ − hg)].
 struct ScaledModel {
   double T = 0;                 // time scale [s]
@@ -39,7 +39,7 @@ struct ScaledModel {
 
   [[nodiscard]] Index n() const { return A0.rows(); }  // 2N
 
-  /// Builds the model; time_scale ≤ 0 means T = max(τf, τg) (the spec's choice; 1 if both
+  /// Builds the model; time_scale ≤ 0 means T = max(τf, τg) (§2; 1 if both
   /// delays are 0). Throws receptance::InvalidInput for an invalid plant or delays.
   [[nodiscard]] static ScaledModel build(const receptance::SecondOrderSystem& plant,
                                          const receptance::Delays& delays,
@@ -56,7 +56,7 @@ struct LegendreOrders {
 struct AnalysisOptions {
   LegendreOrders orders;
   double alpha = 0;  // decay rate [1/s]: certify every root Re s < −α (α < 0 allowed)
-  /// tr(S_j), tr(R_j) ≤ trace_cap_factor · dim(Ppos) (§3.4; inactive in the spec's checks).
+  /// tr(S_j), tr(R_j) ≤ trace_cap_factor · dim(Ppos) (§3.4; inactive on the bundled cases).
   double trace_cap_factor = 1e3;
   double t_lower_bound = -1;  // t ≥ −1 (§3.4)
   /// §3.5: λmax(Φ) < −rel·s and λmin(Ppos) > rel·s, s the largest entry magnitude.
@@ -103,7 +103,7 @@ struct AnalysisReport {
                                             const AnalysisOptions& options = {});
 
 struct DecayRateOptions {
-  double tolerance = 0.01;  // tol_α [1/s] (spec §6.2)
+  double tolerance = 0.01;  // tol_α [1/s] (§4.2)
   double max_alpha = 64;    // stop doubling here [1/s]
   double min_alpha = -64;   // stop stepping down here [1/s]
 };
@@ -116,7 +116,7 @@ struct DecayRateReport {
   double seconds = 0;
 };
 
-/// Largest certified α (§6.2 step 0): from α = 0 step down −1, −2, −4, … until certified (or
+/// Largest certified α (§4.2 step 1): from α = 0 step down −1, −2, −4, … until certified (or
 /// up 1, 2, 4, … while certified), then bisect to `tolerance`. options.alpha is ignored.
 [[nodiscard]] DecayRateReport max_certified_decay_rate(const ScaledModel& model,
                                                        const Eigen::VectorXd& k,
@@ -124,13 +124,13 @@ struct DecayRateReport {
                                                        const DecayRateOptions& search = {});
 
 struct DelayScaleOptions {
-  double tolerance = 2e-3;  // bisection tolerance on c (spec §5)
+  double tolerance = 2e-3;  // bisection tolerance on c (§3.7)
   double c_min = 0.01;      // smallest scale tested
   double c_max = 20;        // largest scale tested
 };
 
-/// The certified delay-scale interval of spec §5: delays c·τf, c·τg, analysed with the time scale
-/// T = max(c·τmax, 1/ω_max) (the §5 fix for small delays). Searched from c = 1 outward by
+/// The certified delay-scale interval of §3.7: delays c·τf, c·τg, analysed with the time scale
+/// T = max(c·τmax, 1/ω_max) (§3.7, for small delays). Searched from c = 1 outward by
 /// doubling/halving to c_max/c_min, then bisection; it assumes the certified set is an interval
 /// around 1 (the test at c = 1 must pass).
 struct DelayScaleReport {

@@ -1,19 +1,20 @@
 #pragma once
 /// \file
-/// Synthesis of k = k0 + V·kr (spec belotti_lmi_placement.md §6): the assigned poles stay
-/// exactly where the receptance stage put them (G V = 0), and kr is chosen so that every other
-/// root of the delayed closed loop is certified left of −α, α as large as the method finds.
+/// Synthesis of k = k0 + V·kr (docs/lmi-placement.md §4; the § below are that page's): the
+/// assigned poles stay exactly where the receptance stage put them (G V = 0), and kr is chosen
+/// so that every other root of the delayed closed loop is certified left of −α, α as large as
+/// the method finds.
 ///
-///  - Finsler (descriptor) form of the analysis LMI (§6.1): Φ_d + He(Y Ad(kr)) ⪯ tI, lossless
+///  - Finsler (descriptor) form of the analysis LMI (§4.1): Φ_d + He(Y Ad(kr)) ⪯ tI, lossless
 ///    for fixed kr; with the rank-one split Y = y b⁺ + ZΠ it is jointly linear in
 ///    (P, S, R, Z, kr, t) for a fixed y = Y b.
-///  - Alternation (§6.2): A) Finsler analysis at (kr, α) gives y; B) the SDP in (…, Z, kr) at
+///  - Alternation (§4.2): A) Finsler analysis at (kr, α) gives y; B) the SDP in (…, Z, kr) at
 ///    that y gives kr′ (the current kr stays feasible, so t never increases); C) extrapolation
 ///    kr + β(kr′ − kr), β ∈ {4, 2}, tried at α + d; D) raise α by d while certified. Every SDP
 ///    runs at a certified α and α is the continuation parameter.
 ///  - Every accepted iterate carries a certificate re-verified in double precision (§3.5), of
 ///    the direct form or of the Finsler form (a Finsler certificate implies the direct one).
-///  - Optional Ms constraint (§6.3): Re(z̄_c z(kr))/|z_c| ≥ ρ on a frequency grid, linear in
+///  - Optional Ms constraint (§4.4): Re(z̄_c z(kr))/|z_c| ≥ ρ on a frequency grid, linear in
 ///    kr, an inner approximation of |z| ≥ ρ with z = 1 + L(jω).
 
 #include <complex>
@@ -35,7 +36,7 @@ namespace delaylmi::analysis::placement {
 /// extrapolation, raise) needs min_i |z_i| ≥ min(1/target, min_i |z_c,i|) − 1e-6 on the whole
 /// grid: the distance to −1 never falls below 1/target, nor below the current one.
 ///
-/// Ms phase (spec §6.3, "switch objectives once certified"): the rows above keep the distance
+/// Ms phase (§4.4): the rows above keep the distance
 /// but cannot raise it from a start that violates 1/target. If the α search ends with
 /// min |z| < 1/target, α is lowered to α_fix = α − phase_alpha_drop·max(1, |α|) and the
 /// alternation runs with a new step B: y fixed, maximise ρ subject to Re(z̄_c z(kr))/|z_c| ≥ ρ
@@ -55,7 +56,7 @@ struct MsConstraint {
 };
 
 struct SynthesisOptions {
-  /// Legendre orders of the synthesis. nullopt: the rule of spec §6.3 — (1,1) if α*(k0) with
+  /// Legendre orders of the synthesis. nullopt: the order rule of §4.3 — (1,1) if α*(k0) with
   /// (1,1) is within max(0.05, 5 %) of α*(k0) with (2,1), else (2,1).
   std::optional<LegendreOrders> orders;
   double tol_alpha = 0.01;          // [1/s] bisection tolerance and smallest step d
@@ -68,16 +69,16 @@ struct SynthesisOptions {
   int max_iterations = 100;
   double wall_seconds = 600;        // wall-clock limit (checked between SDPs)
   std::optional<double> alpha_goal;  // stop once α ≥ goal
-  double y_box = 1e3;                // |Y_ij| ≤ y_box in the Finsler SDPs (§6.1)
-  /// After the design, sharpen the certified α of the final kr with these orders (spec §6.2
-  /// step 2); nullopt: no sharpening.
+  double y_box = 1e3;                // |Y_ij| ≤ y_box in the Finsler SDPs (§4.1)
+  /// After the design, sharpen the certified α of the final kr with these orders (§4.2
+  /// step 4); nullopt: no sharpening.
   std::optional<LegendreOrders> sharpen_orders = LegendreOrders{2, 1};
   std::optional<MsConstraint> ms;
   AnalysisOptions analysis;  // solver, trace caps, certificate tolerance (orders/α overridden)
   DecayRateOptions decay;    // the α* search of step 0 and of the sharpening
 };
 
-/// One iteration of §6.2 step 1.
+/// One iteration of §4.2 step 2.
 struct SynthesisIteration {
   int iteration = 0;
   double alpha = 0;              // certified α after the iteration
@@ -118,16 +119,16 @@ struct SynthesisReport {
                                          // "wall_clock", "finsler_failure", "not_certified"
 };
 
-/// §6.2 for k = k0 + V kr (k0: 2N, V: 2N × r). Throws receptance::InvalidInput for wrong
+/// §4.2 for k = k0 + V kr (k0: 2N, V: 2N × r). Throws receptance::InvalidInput for wrong
 /// sizes, non-finite data or invalid settings.
 [[nodiscard]] SynthesisReport synthesise(const ScaledModel& model,
                                          const Eigen::VectorXd& k0,
                                          const Eigen::MatrixXd& V,
                                          const SynthesisOptions& options = {});
 
-/// The Finsler-form analysis at a fixed k (§6.1, step A): margin and the verified certificate
-/// (Φ_d + He(Y Ad) rebuilt in double precision). Exposed for tests: for fixed k it is
-/// equivalent to analyse() (Finsler's lemma is lossless), up to the box on Y.
+/// The Finsler-form analysis at a fixed k (§4.1; step A of §4.2): margin and the verified
+/// certificate (Φ_d + He(Y Ad) rebuilt in double precision). Exposed for tests: for fixed k it
+/// is equivalent to analyse() (Finsler's lemma is lossless), up to the box on Y.
 struct FinslerReport {
   AnalysisReport analysis;  // margin, certificate (of the Finsler matrix), P, S, R
   Eigen::MatrixXd Y;        // dim_d × n
