@@ -1,8 +1,8 @@
-// LMI placement (spec belotti_lmi_placement.md) on the two-link flexible arm: time per analysis
+// LMI placement (docs/lmi-placement.md) on the two-link flexible arm: time per analysis
 // SDP (orders (1,1), (2,1), (3,1); Finsler form) and per full synthesis, with the in-house solver
-// and with the csdp program on the same SDPs (lmi exports .dat-s), in one run. The spec's
-// cvxopt timings are not a target; the C++ peer is. Counters: margin (analysis), certified α and
-// SDPs (synthesis), so a faster but wrong run is visible.
+// and with the csdp program on the same SDPs (lmi exports .dat-s), in one run. The target is
+// the C++ peer, not a Python/cvxopt implementation. Counters: margin (analysis), certified α
+// and SDPs (synthesis), so a faster but wrong run is visible.
 //
 //   cmake --build build/release --target placement_benchmark
 //   build/release/benchmarks/placement_benchmark --benchmark_repetitions=3
@@ -69,7 +69,8 @@ BENCHMARK(BM_AnalysisSdp)
                    {0, 1}})
     ->Unit(benchmark::kMillisecond);
 
-// range(0): backend; range(1): test case (2: orders (1,1), 1: orders (2,1), as in spec §6.3).
+// range(0): backend; range(1): test case (2: orders (1,1), 1: orders (2,1), as the order rule
+// of docs/lmi-placement.md §4.3 picks them).
 void BM_Synthesis(benchmark::State& state) {
   const auto backend = static_cast<Backend>(state.range(0));
   const int tc = static_cast<int>(state.range(1));

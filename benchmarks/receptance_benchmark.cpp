@@ -3,7 +3,8 @@
 // with the GA's budget (population × generations = 6000 evaluations) on the same fitness.
 //
 // The benchmarks link sdp and analysis only, so the arm's M, C, K are built here from Table 1 with
-// the formulas of problems/flexarm (m1 = 0.030 and c22 = 3.0e-4 as recovered in the spec §1).
+// the formulas of problems/flexarm (m1 = 0.030 and c22 = 3.0e-4 as recovered in
+// docs/receptance.md §7).
 #include <complex>
 #include <vector>
 

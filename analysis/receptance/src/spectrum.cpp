@@ -24,7 +24,7 @@ double wrap(double a) {
   return a;
 }
 
-// D(s) and D′(s) of the closed loop (spec §5).
+// D(s) and D′(s) of the closed loop (docs/receptance.md §1, §4).
 struct CharacteristicMatrix {
   const SecondOrderSystem& sys;
   const Delays& delays;
@@ -91,7 +91,7 @@ Eigen::VectorXd lagrange_at(const Eigen::VectorXd& x, double t) {
   return l / sum;
 }
 
-// Eigenvalues of the collocated infinitesimal generator (spec §5, step 1).
+// Eigenvalues of the collocated infinitesimal generator (docs/receptance.md §4, step 1).
 Eigen::VectorXcd generator_eigenvalues(const SecondOrderSystem& sys,
                                        const Delays& delays,
                                        const Eigen::VectorXd& k,
@@ -126,8 +126,8 @@ Eigen::VectorXcd generator_eigenvalues(const SecondOrderSystem& sys,
   return Eigen::EigenSolver<Eigen::MatrixXd>(A, false).eigenvalues();
 }
 
-// Newton on det D with Δs = 1 / tr(D⁻¹D′) (spec §5, step 2). nullopt if it fails to converge
-// or wanders more than 5 % from its start.
+// Newton on det D with Δs = 1 / tr(D⁻¹D′) (docs/receptance.md §4, step 2). nullopt if it fails
+// to converge or wanders more than 5 % from its start.
 std::optional<cd> newton(const CharacteristicMatrix& cm, cd s0, const SpectrumSettings& st) {
   cd s = s0;
   for (int it = 0; it < st.newton_max_iterations; ++it) {

@@ -13,7 +13,7 @@
 namespace delaylmi::analysis::receptance {
 
 /// GA settings; the defaults are the paper's (100 generations, fitness tolerance 1e-12) and
-/// the spec's reconstruction of the rest.
+/// delaylmi's choice for the rest (docs/receptance.md §3).
 struct GaSettings {
   int population = 60;
   int generations = 100;

@@ -16,7 +16,8 @@
 namespace delaylmi::analysis::receptance {
 
 /// A frequency grid: 0..linear_max with `step`, then `log_points` log-spaced points up to
-/// log_max (all rad/s). The spec's optimiser grid is the default; reports use step = 0.01.
+/// log_max (all rad/s). The optimisers' grid (docs/receptance.md §3) is the default; reports
+/// use step = 0.01.
 struct FrequencyGrid {
   double step = 0.05;
   double linear_max = 300;

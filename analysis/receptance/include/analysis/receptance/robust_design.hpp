@@ -1,7 +1,7 @@
 #pragma once
 /// \file
 /// Robust design of the free part kr of k = k0 + V kr (Araújo, Dantas, Dórea 2021, eq. (11)–
-/// (12), reconstructed in the spec §4), with three interchangeable optimisers behind
+/// (12), as reconstructed in docs/receptance.md §3), with three interchangeable optimisers behind
 /// KrOptimizer: an in-house genetic algorithm, Ipopt and NLopt.
 ///
 /// Objectives:
@@ -58,7 +58,7 @@ struct DesignSettings {
   int nlopt_local_evaluations = 2000;   // LN_COBYLA polish budget
   int ipopt_max_iterations = 300;
   int ipopt_starts = 8;  // kr = 0, then seeded uniform points of the box
-  FrequencyGrid grid;    // the optimiser's grid (spec §4: step 0.05 to 300, log to 1e4)
+  FrequencyGrid grid;    // the optimiser's grid (docs/receptance.md §3)
 
   /// Throws InvalidInput naming the first bad field.
   void validate(std::string_view where = "design") const;

@@ -8,7 +8,7 @@
 ///   k_H = e_nᵀ p(H) / (β Π h_{i+1,i}),  K = k_H Qᵀ,
 /// and e_nᵀ p(H) is the product of the row vector e_nᵀ with the factors (H − λI), conjugate
 /// pairs as real quadratics. This avoids both the explicit characteristic polynomial and
-/// ctrb⁻¹, the two steps where the textbook Ackermann formula loses digits (spec §3.3).
+/// ctrb⁻¹, the two steps where the textbook Ackermann formula loses digits (docs/statespace.md §1).
 ///
 /// Several inputs (m > 1): Kautsky-Nichols-Van Dooren (1985), method 0: eigenvectors xⱼ are
 /// chosen in the admissible subspaces Sⱼ = ker U₁ᵀ(A − λⱼI) (B = [U₀ U₁][Z; 0]) and refined

@@ -4,7 +4,7 @@
 /// output, a covariance P shared by the outputs), and the one-step-ahead optimal control of a
 /// discrete plant x(k+1) = F x(k) + G u(k).
 ///
-/// Update (with the overall 1/ρ of the corrected covariance update, spec §4):
+/// Update (with the overall 1/ρ of the corrected covariance update, docs/statespace.md §4):
 ///   k = Pφ / (ρ + φᵀPφ),  Θ ← Θ + k (y − Θᵀφ)ᵀ,  P ← (P − k φᵀ P) / ρ.
 
 #include <Eigen/Dense>
