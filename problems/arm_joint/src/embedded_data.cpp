@@ -11,24 +11,25 @@ namespace delaylmi::problems::arm_joint {
 std::string_view embedded_arm_toml() {
   static constexpr std::string_view kText = R"toml(# Table-tennis arm: a cart (base) carrying a planar double pendulum (two links), inputs
 # F (cart force), T1, T2 (joint torques), output x (cart position).
-# Model and reference numbers: shared spec "plants_arm_joint.md" (§1 model, §2 published vs
-# reproduced, §3 discrepancies), rebuilt from the report's code listing and eqs. (4.11)-(4.18).
-# Published values are strings with the digits printed in the report; "spec" values are the
-# spec's independent recomputation (4 significant digits unless more are printed there).
+# Model and reference numbers: docs/statespace.md §3 (the model, the published numbers and
+# where they are not reached), rebuilt from the report's code listing and eqs. (4.11)-(4.18).
+# Published values are strings with the digits printed in the report; the [spec] values are an
+# independent recomputation (4 significant digits unless more are printed there).
 # Complex poles are listed once as [re, im] with im >= 0 (the conjugate is implied).
 
 [source]
 title = "Table-tennis robot arm report (cart + double pendulum), state-space design chapter"
-spec = "plants_arm_joint.md"
+spec = "docs/statespace.md §3"
 
 [parameters]
 Mbase = 6.0       # kg, cart ("Mbase" in the code listing)
 m = 2.0           # kg, each link
 L = 0.5           # m, each link
 b = 7.12e-3       # N·s/m, cart friction (enters A as -b·L, as in the code)
-c = 8.5e-5        # N·m·s/rad, joint friction; entry (6,6) of Atil is +c (spec §1)
+c = 8.5e-5        # N·m·s/rad, joint friction; entry (6,6) of Atil is +c (docs/statespace.md §3)
 g_code = 9.81     # m/s², the code listing: Phi_open, ctrb, obsv, TFs, Phi_LQ, observers
-g_design = 9.8    # m/s², the run behind the printed K_ap, Phi_alocacao, K_LQ, LQ poles (§3.1)
+g_design = 9.8    # m/s², the run behind the printed K_ap, Phi_alocacao, K_LQ, LQ poles
+                  # (docs/statespace.md §3, "Two values of g")
 
 [design]
 place_poles = [[-2.0, 6.0], [-2.0, -6.0], [-3.0, 4.0], [-3.0, -4.0], [-8.0, 0.0], [-10.0, 0.0]]
@@ -48,8 +49,8 @@ open_loop_damping = ["-1", "1", "1.05e-5", "1.52e-5"]
 open_loop_time_constant = ["Inf", "1.40e3", "1.72e4", "1.06e4"]
 # eq. (6.1): den(s), s^6 .. s^0.
 denominator = ["1", "0.001017", "68.78", "0.05918", "1168", "0.8315", "0"]
-# eq. (6.1) / App. B numerators, s^4 .. s^0; "0" marks a coefficient the spec shows to be
-# exactly zero (the report prints round-off such as 1e-13 there).
+# eq. (6.1) / App. B numerators, s^4 .. s^0; "0" marks a coefficient that is exactly zero
+# (the report prints round-off such as 1e-13 there).
 num_F_x = ["0.1573", "-3.438e-5", "9.259", "-6.746e-4", "116.8"]
 num_F_theta1 = ["-0.2697", "2.751e-4", "-11.9", "0", "0"]
 num_F_theta2 = ["-0.3371", "-3.438e-4", "-11.9", "0", "0"]
@@ -64,7 +65,7 @@ zeros_F_x = [["1.028e-4", "6.368"], ["6.452e-6", "4.279"]]
 # Table 2: Routh array rows s^3 .. s^0 of den(s)/s, computed in the report from the 4-digit
 # rounded coefficients above.
 routh_rounded = ["10.58924", "350.3992", "0.025527", "0.8315", "5.476896", "0.8315"]
-# eq. (6.2): ranks (the condition numbers are the spec's, the report prints none).
+# eq. (6.2): ranks (the condition numbers are in [spec]; the report prints none).
 ctrb_rank = "6"
 obsv_rank = "6"
 # K_ap for the poles above, g = 9.8.
@@ -74,7 +75,7 @@ K_lqr = ["3.873", "9.845", "15.268", "-0.567", "-21.104", "-4.506"]
 lqr_poles = [["-0.4796", "0.3975"], ["-0.8737", "5.3823"], ["-0.2576", "6.2498"]]
 
 [spec]
-# The spec's recomputation (§2, §3.1), g = 9.81 unless the key ends in _g98.
+# The independent recomputation (docs/statespace.md §3), g = 9.81 unless the key ends in _g98.
 open_loop_poles = [["0", "0"], ["-7.120e-4", "0"], ["-5.819e-5", "5.526"], ["-9.424e-5", "6.184"]]
 open_loop_damping = ["-1", "1", "1.053e-5", "1.524e-5"]
 open_loop_time_constant = ["Inf", "1404", "1.719e4", "1.061e4"]
@@ -96,15 +97,15 @@ L_lq_poles = [["-1.9323", "0"], ["-1.16768", "0"], ["-0.19135", "5.51418"], ["-0
 
 std::string_view embedded_joint_toml() {
   static constexpr std::string_view kText = R"toml(# Single robot joint driven by an armature-controlled DC motor through a gear (seed 003).
-# Reference numbers: shared spec "plants_arm_joint.md" §4. The exercise's units are kept: KT,
+# Reference numbers: docs/statespace.md §4. The exercise's units are kept: KT,
 # J and f carry the same (kgf·m based) torque unit, so the data are not energy-consistent
 # (KT(SI) = 9.8e-4 N·m/A != Ka); the exercise is computed as given.
-# The spec gives the equivalent values Je = Jm + n²Jl and fe = fm + n²fl only, so those are
-# stored; Ra = 0.2 follows from its Ra·Je = 1.8e-5 and Ra·fe = 1.334e-4.
+# The equivalent values Je = Jm + n²Jl and fe = fm + n²fl are stored (the model needs only
+# those); Ra = 0.2 follows from Ra·Je = 1.8e-5 and Ra·fe = 1.334e-4.
 
 [source]
 title = "Robot joint control exercise notes (seed 003): DC-motor joint, PD, computed torque, RLS"
-spec = "plants_arm_joint.md"
+spec = "docs/statespace.md §4"
 
 [parameters]
 KT = 1.0e-4       # torque constant, 10 x 10^-5 "kg·m/A"
@@ -132,7 +133,7 @@ ct_Kd = 20.0
 ct_e0 = [-0.1, 0.1]
 ct_edot0 = [1.0, 0.0]
 ct_t_final = 5.0
-ct_g = 9.81                             # m/s², along -y; the spec does not state g, but only
+ct_g = 9.81                             # m/s², along -y; the notes do not state g, but only
                                         # gravity reproduces e(5) (g = 0 gives 2.149e-3, 4.296e-4)
 
 [published]

@@ -46,7 +46,7 @@ ArmMatrices arm_matrices(const ArmParameters& p) {
   a.Atil(4, 5) = 1;
   a.Atil(5, 3) = c;
   a.Atil(5, 4) = -m * L * g / 2;
-  a.Atil(5, 5) = c;  // +c: only this sign gives the printed s⁵ coefficient (spec §1)
+  a.Atil(5, 5) = c;  // +c: only this sign gives the printed s⁵ coefficient (docs/statespace.md)
 
   a.Btil = Eigen::MatrixXd::Zero(6, 3);
   a.Btil(1, 0) = L;

@@ -123,7 +123,8 @@ FlexArmData builtin_data() {
   t2.roots_k0 = "-10±20j, 1.370±45.847j (unstable)";
   t2.k = {-0.0641, -0.0049, 0.0056, -0.2473};
   t2.k_printed = "f = [-0.0641, -0.0049], g garbled";
-  t2.k_recovered = "g = [0.0056, -0.2473] from G k = y with the published f (spec §6)";
+  t2.k_recovered =
+      "g = [0.0056, -0.2473] from G k = y with the published f (docs/receptance.md §7)";
   t2.roots_k = "-10±20j, -3.930±40.452j";
   t2.modes_k = "3.55 Hz / 0.440, 6.48 Hz / 0.097";
   d.test_cases = {t1, t2};

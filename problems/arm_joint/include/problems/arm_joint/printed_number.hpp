@@ -30,7 +30,7 @@ struct PrintedComplex {
   PrintedNumber im;
 };
 
-/// The published (or spec-recomputed) values of one data set, by key.
+/// The published (or independently recomputed) values of one data set, by key.
 struct PublishedValues {
   std::map<std::string, std::vector<PrintedNumber>, std::less<>> real;
   std::map<std::string, std::vector<PrintedComplex>, std::less<>> complex;

@@ -2,8 +2,8 @@
 /// \file
 /// The table-tennis arm: a cart of mass M carrying a planar double pendulum of two equal links
 /// (mass m, length L), state X = [x, ẋ, θ1, θ̇1, θ2, θ̇2], inputs u = [F, T1, T2], output y = x.
-/// The model is M_mass Ẋ = Ã X + B̃ u (spec §1, the report's code and eqs. 4.11-4.18), so
-/// A = M_mass⁻¹Ã and B = M_mass⁻¹B̃.
+/// The model is M_mass Ẋ = Ã X + B̃ u (docs/statespace.md §3; the report's code and eqs.
+/// 4.11-4.18), so A = M_mass⁻¹Ã and B = M_mass⁻¹B̃.
 
 #include <complex>
 #include <filesystem>
@@ -26,7 +26,7 @@ struct ArmParameters {
   double g = 0;      // m/s²
 };
 
-/// The mass matrix, Ã and B̃ (columns F, T1, T2) exactly as in spec §1.
+/// The mass matrix, Ã and B̃ (columns F, T1, T2) of the model (docs/statespace.md §3).
 struct ArmMatrices {
   Eigen::MatrixXd mass;
   Eigen::MatrixXd Atil;
@@ -57,7 +57,7 @@ struct ArmDataSet {
   double observer_lq_R = 0;
   double sample_time = 0;
   PublishedValues published;  // as printed in the report
-  PublishedValues spec;       // the spec's recomputation
+  PublishedValues spec;       // the independent recomputation ([spec])
 
   /// The parameters with g replaced.
   ArmParameters with_g(double g) const;

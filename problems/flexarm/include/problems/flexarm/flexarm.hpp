@@ -63,7 +63,7 @@ std::filesystem::path data_file();
 /// analysis::receptance::InvalidInput naming the file and key on any error.
 FlexArmData load_data(const std::filesystem::path& path);
 
-/// M, C, K, B of eq. (14) (spec §1): m2eq = m2 + menc + mb,
+/// M, C, K, B of eq. (14) (docs/receptance.md §7): m2eq = m2 + menc + mb,
 /// M = [Jm + Jd + J1 + m2eq l1², ½ m2 l1 l2; ½ m2 l1 l2, J2],
 /// K = [ks + (½ m1 + m2eq) g l1, −ks; −ks, ks + ½ m2 g l2], C = [c11 c12; c21 c22], B = [1; 0].
 analysis::receptance::SecondOrderSystem model(const FlexArmData& data);

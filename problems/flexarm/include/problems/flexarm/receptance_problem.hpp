@@ -24,10 +24,11 @@
 namespace delaylmi::problems::flexarm {
 
 /// The `[placement]` table, read by `delaylmi place` (the LMI design of
-/// belotti_lmi_placement.md). Orders are Legendre orders (N1, N2) per delay segment.
+/// docs/lmi-placement.md). Orders are Legendre orders (N1, N2) per delay segment.
 struct PlacementSettings {
   std::string method = "lmi";                // the only method
-  std::optional<std::array<int, 2>> orders;  // nullopt ("auto"): the spec's §6.3 rule
+  // nullopt ("auto"): the order rule of docs/lmi-placement.md §4.3.
+  std::optional<std::array<int, 2>> orders;
   std::optional<std::array<int, 2>> sharpen = std::array<int, 2>{2, 1};  // false: none
   int max_iterations = 100;
   double wall_seconds = 600;

@@ -1,15 +1,16 @@
 #pragma once
 /// \file
 /// An n-link planar serial arm with point masses at the link ends (the model of eq. (16) of
-/// de Lima & Souza, shared spec "lk_teleoperation.md" §1, generalised to n links).
+/// de Lima & Souza, docs/teleoperation.md §1, generalised to n links).
 ///
 /// Conventions. Joint i turns link i relative to link i−1 (q are relative angles, q1 from the
 /// base X axis); θ_k = q1 + … + qk is the absolute angle of link k. Point mass m_i sits at the
 /// distal end of link i: p_i = Σ_{k≤i} l_k (cos θ_k, sin θ_k), base at the origin. The plane of
-/// motion is the vertical X-Y plane with gravity along −Y (spec §10: the wall is y = 0.5 and
-/// the forces act along Y), so the potential is V = g0 Σ m_i y_i. For n = 2 the mass matrix is
-/// the spec's M(q2) (checked by `mass_matrix_2r`), and C is the Spong (Christoffel) Coriolis
-/// matrix, C q̇ = [−β(2q̇1q̇2 + q̇2²), βq̇1²] with β = m2 l1 l2 sin q2 (spec §10).
+/// motion is the vertical X-Y plane with gravity along −Y (docs/teleoperation.md §5: the wall
+/// is y = 0.5 and the forces act along Y), so the potential is V = g0 Σ m_i y_i. For n = 2 the
+/// mass matrix is the printed M(q2) of docs/teleoperation.md §1 (checked by `mass_matrix_2r`),
+/// and C is the Spong (Christoffel) Coriolis matrix, C q̇ = [−β(2q̇1q̇2 + q̇2²), βq̇1²] with
+/// β = m2 l1 l2 sin q2 (docs/teleoperation.md §5).
 
 #include <stdexcept>
 #include <string>
@@ -43,12 +44,12 @@ struct PlanarArm {
   void validate(std::string_view name) const;
 };
 
-/// The 2R arm of spec §1 with masses m1, m2 and lengths l1, l2.
+/// The 2R arm of docs/teleoperation.md §1 with masses m1, m2 and lengths l1, l2.
 PlanarArm make_2r_arm(double m1, double m2, double l1, double l2);
 
 /// M(q), n×n, symmetric positive definite: M = Σ_i m_i J_iᵀ J_i with J_i = ∂p_i/∂q.
 Eigen::MatrixXd mass_matrix(const PlanarArm& arm, const Eigen::VectorXd& q);
-/// The printed 2R formula of spec §1:
+/// The printed 2R formula (docs/teleoperation.md §1):
 /// M(q2) = [[m2 l2² + (m1+m2) l1² + 2 m2 l1 l2 cos q2, m2(l2² + l1 l2 cos q2)], [*, m2 l2²]].
 Eigen::Matrix2d mass_matrix_2r(double m1, double m2, double l1, double l2, double q2);
 /// ∂M/∂q_r for r = 0…n−1 (analytic).
@@ -82,7 +83,8 @@ struct InertiaBoundsSettings {
   int refinement_sweeps = 50;      // n ≥ 3: cyclic coordinate sweeps at most
 };
 
-/// ϱ1 = min_q λmin(M(q)) and ϱ2 = max_q λmax(M(q)), so ϱ1 I ⪯ M(q) ⪯ ϱ2 I (spec §1).
+/// ϱ1 = min_q λmin(M(q)) and ϱ2 = max_q λmax(M(q)), so ϱ1 I ⪯ M(q) ⪯ ϱ2 I
+/// (docs/teleoperation.md §1).
 ///
 /// Method: a dense grid over q2…qn ∈ [0, 2π)^(n−1) (for n = 2, 7200 points), then, from the
 /// best grid point, golden-section refinement on ±1 grid step (n = 2), or cyclic

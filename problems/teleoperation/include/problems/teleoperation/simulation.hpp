@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// The nonlinear closed-loop simulation of spec §10: master and slave arms under
+/// The nonlinear closed-loop simulation of docs/teleoperation.md §5: master and slave arms under
 ///   τm = sat(−Km(qm − qs(t − ds(t))) − αm q̇m) + gm(qm),
 ///   τs = sat(−Ks(qs − qm(t − dm(t))) − αs q̇s) + gs(qs),
 ///   Mm q̈m + Cm q̇m + gm = τm + Jmᵀ f_h,   Ms q̈s + Cs q̇s + gs = τs + Jsᵀ f_wall,

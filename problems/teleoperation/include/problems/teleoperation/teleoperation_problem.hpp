@@ -2,7 +2,7 @@
 /// \file
 /// The bilateral teleoperation case of de Lima & Souza (UFMG): two planar arms (master,
 /// slave) under saturated P+d control with gravity compensation and time-varying delays
-/// (shared spec "lk_teleoperation.md" §1, §10). The paper case is data/paper.toml, with a
+/// (docs/teleoperation.md §1, §5). The paper case is data/paper.toml, with a
 /// built-in copy (`paper_teleoperation()`, tested to equal the file) so nothing needs the
 /// source tree.
 ///
@@ -15,7 +15,7 @@
 ///                 symmetric positive definite; saturation: a number or n numbers, > 0 [N·m]
 ///   [delay]       mu = [mu1, mu2] (bounds on the rate of the round-trip delay, mu1 ≤ mu2),
 ///                 convention = "total" | "per-channel" (what a reported max delay means)
-///   [simulation]  see SimulationSettings (each key optional; defaults = spec §10)
+///   [simulation]  see SimulationSettings (each key optional; defaults = docs/teleoperation.md §5)
 
 #include <filesystem>
 #include <string>
@@ -27,16 +27,16 @@
 
 namespace delaylmi::problems::teleoperation {
 
-/// What a delay bound refers to (spec §5): "total" = the round trip d2 = dm2 + ds2 with
-/// dm2 = ds2 = d2/2; "per-channel" = dm2 = ds2, d2 = 2·value.
+/// What a delay bound refers to (docs/teleoperation.md §3): "total" = the round trip
+/// d2 = dm2 + ds2 with dm2 = ds2 = d2/2; "per-channel" = dm2 = ds2, d2 = 2·value.
 enum class DelayConvention { kTotal, kPerChannel };
 /// "total" or "per-channel".
 std::string_view to_string(DelayConvention c);
 
-/// The nonlinear closed-loop simulation of spec §10. Keys of [simulation] in brackets.
-/// The human force profile and the initial conditions are not given by the spec; the defaults
-/// are a reconstruction (see data/paper.toml): a constant +Y force on the master tip from
-/// `force_start` to `force_end`, zero otherwise, and arms at rest.
+/// The nonlinear closed-loop simulation of docs/teleoperation.md §5. Keys of [simulation] in
+/// brackets. The paper gives the human force profile and the initial conditions only in outline;
+/// the defaults are a reconstruction (see data/paper.toml): a constant +Y force on the master
+/// tip from `force_start` to `force_end`, zero otherwise, and arms at rest.
 struct SimulationSettings {
   double duration_seconds = 40;           // [duration]
   double step_seconds = 2e-4;             // [step] RK4 step h
