@@ -1,5 +1,5 @@
-// Every published number of the spec "plants_arm_joint.md" for the table-tennis arm and the
-// DC-motor joint, recomputed from the data in problems/arm_joint and compared to the digits
+// Every published number of the table-tennis arm and the DC-motor joint (docs/statespace.md
+// §3, §4), recomputed from the data in problems/arm_joint and compared to the digits
 // printed (a value matches when it rounds to the printed text), with the g each one needs.
 #include <cmath>
 #include <complex>
@@ -82,8 +82,9 @@ class ArmReproduceTest : public testing::Test {
 
 }  // namespace
 
-TEST_F(ArmReproduceTest, SpecModelMatrices) {
-  // A and B of spec §1 (g = 9.81), printed to 7 significant digits there.
+TEST_F(ArmReproduceTest, ReferenceModelMatrices) {
+  // A and B of the model of docs/statespace.md §3 (g = 9.81), against an independent
+  // recomputation to 7 significant digits.
   EXPECT_NEAR(code.A(1, 2), 4.960112, 5e-7);
   EXPECT_NEAR(code.A(3, 2), -33.72876, 5e-6);
   EXPECT_NEAR(code.A(5, 4), -35.05146, 5e-6);
@@ -202,7 +203,7 @@ TEST_F(ArmReproduceTest, ObserverGains) {
 }
 
 TEST_F(ArmReproduceTest, IllConditionedObserverOb1) {
-  // Gains up to 1.6e7 (spec §3.3): the spec allows a relative error of about 1e-6. The
+  // Gains up to 1.6e7 (docs/statespace.md §3): a relative error of about 1e-6 is allowed. The
   // Hessenberg form of the placement stays within 1e-7 of the exact rational reference.
   const ss::ObserverResult ob1 = ss::place_observer(code.A, code.C, data.observer_ob1_poles);
   const auto& ref = data.spec.at("L_ob1");
@@ -331,7 +332,7 @@ TEST(JointReproduceTest, RlsAndOneStepAhead) {
                    (rls.theta() - truth).cwiseAbs().maxCoeff(),
                    "RLS max parameter error, rho " + std::to_string(d.rls_rho[r]));
   }
-  // Batch LS recovers F and G to 1e-15 in the spec; allow 1e-13 for another QR.
+  // Batch LS recovers F and G to 1e-15 in the reference computation; allow 1e-13 for another QR.
   EXPECT_LE((ss::batch_least_squares(Phi, Y) - truth).cwiseAbs().maxCoeff(), 1e-13);
   const Eigen::MatrixXd Q = Eigen::Vector2d(d.osa_Q[0], d.osa_Q[1]).asDiagonal();
   const Eigen::MatrixXd R = d.osa_R * Eigen::MatrixXd::Identity(1, 1);

@@ -1,5 +1,6 @@
 // The flexible-arm data: the built-in default agrees with problems/flexarm/data/flexarm.toml,
-// the model matrices match spec §1, and bad files give clear errors.
+// the model matrices (docs/receptance.md §7) match reference values, and bad files give clear
+// errors.
 #include <fstream>
 
 #include <gtest/gtest.h>
@@ -47,9 +48,9 @@ TEST(FlexArmDataTest, BuiltinAgreesWithDataFile) {
   EXPECT_THROW((void)a.test_case(3), InvalidInput);
 }
 
-TEST(FlexArmDataTest, ModelMatricesMatchSpec) {
+TEST(FlexArmDataTest, ModelMatricesMatchReference) {
   const auto s = flexarm::model(flexarm::builtin_data());
-  // Spec §1 prints 6 significant digits.
+  // Reference values to 6 significant digits.
   EXPECT_NEAR(s.M(0, 0), 4.73920e-3, 5e-9);
   EXPECT_NEAR(s.M(0, 1), 2.76675e-4, 5e-10);
   EXPECT_EQ(s.M(0, 1), s.M(1, 0));

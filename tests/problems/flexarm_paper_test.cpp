@@ -1,5 +1,5 @@
-// The two-link flexible arm of Araújo et al., Appl. Sci. 11 (2021) 9907: the spec's
-// published-vs-reproduced table (docs/receptance.md), re-derived here.
+// The two-link flexible arm of Araújo et al., Appl. Sci. 11 (2021) 9907: the published-vs-
+// computed table of docs/receptance.md §7, re-derived here.
 #include <algorithm>
 #include <complex>
 #include <vector>
@@ -57,8 +57,8 @@ Robustness robust_of(const Eigen::VectorXd& k, double ms) {
   return robustness(grid, k, ms);
 }
 
-// Spec §6 values carry 3–4 decimals; tolerances are half a unit of the last printed digit
-// unless stated otherwise.
+// The values of docs/receptance.md §7 carry 3–4 decimals; tolerances are half a unit of the
+// last printed digit unless stated otherwise.
 TEST(FlexArmPaperTest, OpenLoopPoles) {
   const auto p = open_loop_poles(arm().system);
   ASSERT_EQ(p.size(), 4U);
@@ -76,7 +76,7 @@ TEST(FlexArmPaperTest, K0OfBothTestCases) {
   const Eigen::Vector4d k2(-0.088379, 0.011413, -0.001103, -0.009852);
   EXPECT_LE((a1.k0 - k1).cwiseAbs().maxCoeff(), 5e-7);
   EXPECT_LE((a2.k0 - k2).cwiseAbs().maxCoeff(), 5e-7);
-  // Against the paper's printed 4 decimals: ±1 unit (spec §6; g0(1) of TC1 is 0.005940 vs 0.0060).
+  // Against the paper's printed 4 decimals: ±1 unit (g0(1) of TC1 is 0.005940 vs 0.0060).
   EXPECT_LE((a1.k0 - vec(arm().data.test_case(1).k0)).cwiseAbs().maxCoeff(), 1e-4);
   EXPECT_LE((a2.k0 - vec(arm().data.test_case(2).k0)).cwiseAbs().maxCoeff(), 1e-4);
   EXPECT_EQ(a1.V.cols(), 2);
@@ -89,7 +89,7 @@ TEST(FlexArmPaperTest, TestCase1WithK0IsStableButNotRobust) {
   const Spectrum s = delayed_spectrum(arm().system, arm().delays, a.k0, {.check_nodes = 120});
   expect_roots(s, join({{cd(-1.985, 0)}, pair(-2.468, 36.186), pair(-5.000, 38.177)}), 1e-3);
   ASSERT_TRUE(s.check_difference.has_value());
-  EXPECT_LE(*s.check_difference, 1e-9);  // N = 60 and N = 120 agree (spec §5)
+  EXPECT_LE(*s.check_difference, 1e-9);  // N = 60 and N = 120 agree (docs/receptance.md §4)
   EXPECT_TRUE(s.stable());
   const Robustness r = robust_of(a.k0, tc.ms);
   EXPECT_NEAR(r.ms, 4.70, 5e-3);
@@ -157,7 +157,7 @@ TEST(FlexArmPaperTest, DelayNeglectingFullDesignDestabilises) {
 
 // Each optimiser reaches the target Ms with a closed loop that the spectrum (not only Nyquist)
 // shows stable. Smaller settings than the paper's keep the sanitizer build fast: a coarser
-// optimiser grid (the report grid is the spec's) and a smaller GA/NLopt budget.
+// optimiser grid (the report grid is that of docs/receptance.md §3) and a smaller GA/NLopt budget.
 class FlexArmDesignTest : public testing::TestWithParam<std::tuple<OptimizerKind, int>> {};
 
 TEST_P(FlexArmDesignTest, ReachesTargetMsWithStableSpectrum) {

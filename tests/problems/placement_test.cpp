@@ -1,7 +1,7 @@
-// The analysis LMI of spec belotti_lmi_placement.md (§2–§3.5) on the two-link flexible arm
+// The analysis LMI of docs/lmi-placement.md (§2–§3.7) on the two-link flexible arm
 // (problems/flexarm: M, C, K, B, τf = 0.04 s, τg = 0.05 s and the published gains of test cases
-// 1 and 2, Araújo et al., Appl. Sci. 11 (2021) 9907). Reference figures: the spec's tables of
-// §3.6, §4 and §5 (cvxopt; CSDP agrees to about 1e-4 relative).
+// 1 and 2, Araújo et al., Appl. Sci. 11 (2021) 9907). Reference figures: docs/lmi-placement.md §3.6
+// and §6.1 (cvxopt; CSDP agrees to about 1e-4 relative). § below are that page's.
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -53,8 +53,8 @@ pl::AnalysisReport run(int test_case, int n1, int n2, double alpha = 0) {
   return pl::analyse(arm(), gain(test_case), o);
 }
 
-TEST(PlacementTest, ScaledModelMatchesSpec) {
-  // §2: T = max(τf, τg) = 0.05 s, hf = 0.8, hg = 1, T²ω₂² = 3.65 (printed to 3 digits).
+TEST(PlacementTest, ScaledModelMatchesReference) {
+  // §2: T = max(τf, τg) = 0.05 s, hf = 0.8, hg = 1, T²ω₂² = 3.65 (reference value, 3 digits).
   const auto& m = arm();
   EXPECT_DOUBLE_EQ(m.T, 0.05);
   EXPECT_NEAR(m.hf, 0.8, 1e-15);
@@ -62,7 +62,7 @@ TEST(PlacementTest, ScaledModelMatchesSpec) {
   EXPECT_NEAR(m.T * m.T * m.omega(1) * m.omega(1), 3.65, 5e-3);
 }
 
-// §4 table, μ at α = 0 (spec prints 3 significant digits, 4 for TC1/TC2 at (2,1)); tolerance
+// §6.1, μ at α = 0 (3 significant digits, 4 for TC1/TC2 at (2,1)); tolerance
 // 2e-4 absolute covers the printed rounding and the 1e-4 relative cvxopt/CSDP spread.
 constexpr double kMarginTolerance = 2e-4;
 
@@ -73,7 +73,7 @@ struct Row {
   bool certified;
 };
 
-TEST(PlacementTest, MarginsOfTheSpecTable) {
+TEST(PlacementTest, MarginsOfTheReferenceTable) {
   const Row rows[] = {
       {0, 0, 0, 1.90e-2, true},
       {0, 1, 1, 3.52e-2, true},
@@ -98,13 +98,13 @@ TEST(PlacementTest, MarginsOfTheSpecTable) {
       EXPECT_LE(r.certificate.max_eig_phi, -0.9 * *r.margin);
       EXPECT_GE(r.certificate.min_eig_ppos, 0.9 * *r.margin);
     } else {
-      EXPECT_GT(r.certificate.max_eig_phi, 0.0);  // Jensen fails on TC1 and TC2 (§4)
+      EXPECT_GT(r.certificate.max_eig_phi, 0.0);  // Jensen fails on TC1 and TC2 (§6.1)
     }
   }
 }
 
-TEST(PlacementTest, SizesOfTheSpecTable) {
-  // §3.3: LMI blocks [20, 12, 4×4] at (1,1) and [24, 16, 4×4] at (2,1).
+TEST(PlacementTest, SizesOfTheReferenceTable) {
+  // §3.6: LMI blocks [20, 12, 4×4] at (1,1) and [24, 16, 4×4] at (2,1).
   const pl::AnalysisReport r11 = run(2, 1, 1);
   EXPECT_EQ(r11.segments, 2);
   EXPECT_EQ(r11.xi_dim, 20);
@@ -116,9 +116,9 @@ TEST(PlacementTest, SizesOfTheSpecTable) {
   EXPECT_EQ(r21.R.size(), 2U);
 }
 
-TEST(PlacementTest, DecayRatesOfTheSpecTable) {
-  // §5 "α certified" at (2,1): k = 0 1.037, TC1 4.737, TC2 3.835 (bisection to 0.01 1/s; the
-  // tolerance 0.02 is that step plus the spec's rounding). True: 1.038, 4.999, 3.933.
+TEST(PlacementTest, DecayRatesOfTheReferenceTable) {
+  // §6.1 "certified α" at (2,1): k = 0 1.037, TC1 4.737, TC2 3.835 (bisection to 0.01 1/s; the
+  // tolerance 0.02 is that step plus the rounding of the table). True: 1.038, 4.999, 3.933.
   const std::pair<int, double> rows[] = {{0, 1.037}, {1, 4.737}, {2, 3.835}};
   for (const auto& [tc, alpha] : rows) {
     SCOPED_TRACE(testing::Message() << "test case " << tc);
@@ -132,8 +132,8 @@ TEST(PlacementTest, DecayRatesOfTheSpecTable) {
   }
 }
 
-TEST(PlacementTest, ExportedTc2AnalysisMatchesSpecInstance) {
-  // tests/data/specs/tc2_analysis_21.dat-s is the spec's TC2 / (2,1) instance (§3.6): the same
+TEST(PlacementTest, ExportedTc2AnalysisMatchesReferenceInstance) {
+  // tests/data/specs/tc2_analysis_21.dat-s is the reference TC2 / (2,1) instance (§3.6): the same
   // SDP, so the optimum of our export equals the file's (compared as values, not files).
   const std::filesystem::path out =
       std::filesystem::temp_directory_path() /
@@ -146,7 +146,7 @@ TEST(PlacementTest, ExportedTc2AnalysisMatchesSpecInstance) {
   std::filesystem::remove(out);
   const sdp::Problem spec = sdp::read_sdpa(std::filesystem::path(DELAYLMI_TEST_DATA_DIR) / "specs" /
                                            "tc2_analysis_21.dat-s");
-  // Structure: 177 scalars, LMI blocks [24, 16, 4, 4, 4, 4] and the linear rows (§3.3, §3.4).
+  // Structure: 177 scalars, LMI blocks [24, 16, 4, 4, 4, 4] and the linear rows (§3.4, §3.6).
   EXPECT_EQ(mine.num_constraints(), spec.num_constraints());
   const auto shape = [](const sdp::Problem& q) {
     std::vector<Eigen::Index> sym;
@@ -173,8 +173,8 @@ TEST(PlacementTest, ExportedTc2AnalysisMatchesSpecInstance) {
   EXPECT_NEAR(mu_spec, 0.12826, 2e-5);  // CSDP 0.128264, cvxopt 0.128253
 }
 
-TEST(PlacementTest, DelayScaleIntervalsOfTheSpecTable) {
-  // §5 at (2,1), bisection to 2e-3: TC1 [0.1591, 1.9440] (true (0.1574, 1.9965)); TC2
+TEST(PlacementTest, DelayScaleIntervalsOfTheReferenceTable) {
+  // §6.1 at (2,1), bisection to 2e-3: TC1 [0.1591, 1.9440] (true (0.1574, 1.9965)); TC2
   // [≤0.05, 1.6221] (true (0, 1.6234)). Tolerance 5e-3: the bisection step plus the
   // solver-dependent edge of the certificate. The certified interval must lie inside the true
   // one (the certificate is sufficient).
@@ -205,7 +205,7 @@ analysis::receptance::Assignment assignment(int test_case) {
 }
 
 TEST(PlacementSynthesisTest, FinslerFormAgreesWithDirectFormForFixedGain) {
-  // §6.1: for fixed k, Finsler's lemma is lossless in feasibility (the margins differ: t acts on
+  // §4.1: for fixed k, Finsler's lemma is lossless in feasibility (the margins differ: t acts on
   // the larger ξ_d). Both forms certify k = 0 and TC2 at (1,1); both fail on TC1 with Jensen
   // (the structural obstruction of §1).
   const std::tuple<int, int, int, bool> rows[] = {
@@ -220,14 +220,14 @@ TEST(PlacementSynthesisTest, FinslerFormAgreesWithDirectFormForFixedGain) {
     EXPECT_EQ(direct.certified(), certified);
     EXPECT_EQ(fin.analysis.certified(), certified);
     EXPECT_EQ(*fin.analysis.margin > 0, certified);
-    EXPECT_EQ(fin.analysis.xi_dim, direct.xi_dim + 4);  // dim_d = dim + n (§6.1)
+    EXPECT_EQ(fin.analysis.xi_dim, direct.xi_dim + 4);  // dim_d = dim + n (§4.1)
     EXPECT_EQ(fin.Y.rows(), direct.xi_dim + 4);
     EXPECT_EQ(fin.Y.cols(), 4);
   }
 }
 
 TEST(PlacementSynthesisTest, TestCase2FromUnstableK0) {
-  // §6.3: TC2 (assign −10 ± 20j), k0 unstable (1.383 ± 45.873j); (1,1) synthesis reaches a
+  // §6: TC2 (assign −10 ± 20j), k0 unstable (1.383 ± 45.873j); (1,1) synthesis reaches a
   // certified α = 3.942 (spectrum −3.949). Tolerance: the method is local and our SDP solver is
   // not cvxopt, so 0.1 1/s on α; the assigned pair must stay to 1e-12.
   const auto a = assignment(2);
@@ -251,8 +251,8 @@ TEST(PlacementSynthesisTest, TestCase2FromUnstableK0) {
 }
 
 TEST(PlacementSynthesisTest, TestCase1AtTheRecommendedOrder) {
-  // §6.3: TC1 (assign −5 ± 38.177j), k0 stable (abscissa −1.985); the §6.3 rule picks (2,1)
-  // because (1,1) certifies only α*(k0) = 0.80. Spec: certified α 4.621 at (2,1); every
+  // §6: TC1 (assign −5 ± 38.177j), k0 stable (abscissa −1.985); the rule of §4.3 picks (2,1)
+  // because (1,1) certifies only α*(k0) = 0.80. Reference: certified α 4.621 at (2,1); every
   // unassigned root left of the assigned pair (α cannot exceed 5). Tolerance 0.15 1/s below.
   const auto a = assignment(1);
   pl::SynthesisOptions o;
@@ -264,7 +264,7 @@ TEST(PlacementSynthesisTest, TestCase1AtTheRecommendedOrder) {
   ASSERT_TRUE(r.certified);
   EXPECT_EQ(r.orders.n1, 2);
   EXPECT_EQ(r.orders.n2, 1);
-  // Lower side only: above the spec's value is allowed (the spectrum bounds α from above).
+  // Lower side only: above the reference value is allowed (the spectrum bounds α from above).
   EXPECT_GE(r.alpha, 4.621 - 0.15);
   EXPECT_LT(r.alpha, 5.0);
   EXPECT_LE((a.system.G * r.k - a.system.y).norm(), 1e-12);

@@ -1,5 +1,5 @@
-// The Lyapunov-Krasovskii analysis of the paper's teleoperation case against the numbers of
-// the spec's reconstruction (lk_teleoperation.md §5, §6, §11). Inertia bounds come from the arm
+// The Lyapunov-Krasovskii analysis of the paper's teleoperation case against the reference
+// values of docs/teleoperation.md (§3, §6, §8.1). Inertia bounds come from the arm
 // models (problems/teleoperation), as in the CLI.
 #include <stdexcept>
 
@@ -44,9 +44,9 @@ void expect_certificate(const dl::DelayTest& t) {
   for (const auto& c : t.checks) EXPECT_TRUE(c.satisfied) << c.name << " λmin " << c.min_eigenvalue;
 }
 
-TEST(TeleoperationLkTest, ProblemSizeIsTheSpecs) {
+TEST(TeleoperationLkTest, ProblemSizeIsTheDocumented) {
   const dl::DelayTest t = dl::test_delay(paper(), 1.0, options());
-  EXPECT_EQ(t.scalar_variables, 83 + 1);  // spec §2 (+ the margin t)
+  EXPECT_EQ(t.scalar_variables, 83 + 1);  // docs/teleoperation.md §2 (+ the margin t)
   EXPECT_EQ(t.blocks, "18×16, 8×2, 7×4, 4×2, 2×5, 1 LP rows");
   // The baseline has one Y (47 + 1 scalars); its α = 0 and α = 1 LMIs coincide (Φ(0) = Φ(1)),
   // so the compiler keeps 8 of the 16.
@@ -56,7 +56,7 @@ TEST(TeleoperationLkTest, ProblemSizeIsTheSpecs) {
 }
 
 TEST(TeleoperationLkTest, MarginAtOneSecondMatchesTheReference) {
-  // Spec: t* = 2.256e-6 at d2 = 1.0 (two independent solvers agree to 8e-4); we hold 2e-3.
+  // §8.1: t* = 2.256e-6 at d2 = 1.0 (two independent solvers agree to 8e-4); we hold 2e-3.
   const dl::DelayTest t = dl::test_delay(paper(), 1.0, options());
   expect_certificate(t);
   EXPECT_NEAR(*t.verified_margin, 2.256e-6, 2e-3 * 2.256e-6);
@@ -70,14 +70,14 @@ TEST(TeleoperationLkTest, MarginAtOneSecondMatchesTheReference) {
 TEST(TeleoperationLkTest, MaxDelayTotalConventionIsFourSecondsForBothLemmas) {
   const dl::MaxDelayResult a = bound(options(dl::Lemma::kImproved));
   ASSERT_TRUE(a.found) << a.message;
-  EXPECT_NEAR(a.max_delay, 4.00, 0.004);  // spec §5: 3.997-4.000 (cvxopt 4.0003, csdp 3.9971)
+  EXPECT_NEAR(a.max_delay, 4.00, 0.004);  // §8.1: 3.997-4.000 (cvxopt 4.0003, csdp 3.9971)
   expect_certificate(a.at_bound);
   EXPECT_FALSE(a.above_bound.feasible);
   EXPECT_LE(a.infeasible_above - a.max_delay, 1e-4);
   const dl::MaxDelayResult b = bound(options(dl::Lemma::kClassical));
   ASSERT_TRUE(b.found) << b.message;
   EXPECT_NEAR(b.max_delay, 4.00, 0.004);
-  EXPECT_NEAR(a.max_delay, b.max_delay, 0.004);  // the lemma cannot matter here (spec §7)
+  EXPECT_NEAR(a.max_delay, b.max_delay, 0.004);  // the lemma cannot matter here (§6.1)
 }
 
 TEST(TeleoperationLkTest, PerChannelConventionHalvesTheBound) {
@@ -85,11 +85,11 @@ TEST(TeleoperationLkTest, PerChannelConventionHalvesTheBound) {
   o.convention = dl::DelayConvention::kPerChannel;
   const dl::MaxDelayResult r = bound(o, 1e-3);
   ASSERT_TRUE(r.found) << r.message;
-  EXPECT_NEAR(r.max_delay, 1.998, 0.004);  // spec variant A': 1.9981
+  EXPECT_NEAR(r.max_delay, 1.998, 0.004);  // §8.1: 1.9981
 }
 
 TEST(TeleoperationLkTest, PaperModeGivesTheBaselinesPublishedBoundForBothLemmas) {
-  // Spec §11: ε = 1e-6 puts the boundary at 1.3990 ± 0.0010 s for either lemma.
+  // §6.2, §8.1: ε = 1e-6 puts the boundary at 1.3990 ± 0.0010 s for either lemma.
   for (const dl::Lemma lemma : {dl::Lemma::kImproved, dl::Lemma::kClassical}) {
     SCOPED_TRACE(dl::to_string(lemma));
     const dl::MaxDelayResult r = bound(options(lemma, 1e-6));
@@ -99,7 +99,7 @@ TEST(TeleoperationLkTest, PaperModeGivesTheBaselinesPublishedBoundForBothLemmas)
   }
 }
 
-TEST(TeleoperationLkTest, EpsilonSensitivityTableOfSpecSection11) {
+TEST(TeleoperationLkTest, EpsilonSensitivityTable) {
   const std::vector<std::pair<double, double>> table = {{1e-5, 0.5120},
                                                         {9e-7, 1.4579},
                                                         {8.8e-7, 1.4708},
@@ -119,9 +119,9 @@ TEST(TeleoperationLkTest, WithoutLmi9TheBoundIsTwentySeconds) {
   o.include_lmi9 = false;
   const dl::MaxDelayResult r = bound(o, 1e-2);
   ASSERT_TRUE(r.found) << r.message;
-  // Spec variant G: 19.9929 (tolerance 1e-3 there). Near it the margin t* is ≈ 1e-10, below
-  // the dual residual's rounding floor at these y (≈ 6e-10): whether the returned point verifies
-  // is decided by rounding. Measured (`test_delay` one by one): t* ≈ 2.5e-10 at
+  // §8.1: 19.99 (19.9929 with a bisection tolerance of 1e-3). Near it the margin t* is ≈ 1e-10,
+  // below the dual residual's rounding floor at these y (≈ 6e-10): whether the returned point
+  // verifies is decided by rounding. Measured (`test_delay` one by one): t* ≈ 2.5e-10 at
   // 19.86 s yet not verified, verified at 19.88–19.98 s, 19.92 s verified or not depending on
   // the iterate the solver's stall rules keep; 20.16 s is infeasible by 4.7e-4. So only the
   // bracket is a test; the bisection has reported 19.98 and 19.895.
@@ -130,7 +130,7 @@ TEST(TeleoperationLkTest, WithoutLmi9TheBoundIsTwentySeconds) {
 }
 
 TEST(TeleoperationLkTest, DeltaMaxAtThePublishedDelay) {
-  // Spec §4: δmax(1.3997) = 1.749483 for both lemmas at ε = 0 (cvxopt, repeatable to 1e-5).
+  // §8.1: δmax(1.3997) = 1.749483 for both lemmas at ε = 0 (cvxopt, repeatable to 1e-5).
   for (const dl::Lemma lemma : {dl::Lemma::kImproved, dl::Lemma::kClassical}) {
     SCOPED_TRACE(dl::to_string(lemma));
     const dl::DoaResult r = dl::domain_of_attraction(paper(), 1.3997, options(lemma));

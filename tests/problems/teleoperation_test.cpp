@@ -1,6 +1,6 @@
 // problems/teleoperation: the n-link arm model (mass matrix, Coriolis, gravity, kinematics),
-// the inertia bounds of spec §1, the data file and its validation, and the nonlinear
-// closed-loop simulation of spec §10.
+// the inertia bounds of docs/teleoperation.md §1, the data file and its validation, and the
+// nonlinear closed-loop simulation of docs/teleoperation.md §5.
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -69,7 +69,7 @@ std::string error_of(const std::string& text) {
 
 // ---- the model ---------------------------------------------------------------------------
 
-TEST(TeleoperationArmTest, TwoLinkMassMatrixIsTheSpecFormula) {
+TEST(TeleoperationArmTest, TwoLinkMassMatrixIsThePrintedFormula) {
   const tp::PlanarArm arm = tp::make_2r_arm(3.9473, 0.6232, 0.38, 0.38);
   std::mt19937_64 rng(7);
   for (int trial = 0; trial < 20; ++trial) {
@@ -81,7 +81,7 @@ TEST(TeleoperationArmTest, TwoLinkMassMatrixIsTheSpecFormula) {
 }
 
 TEST(TeleoperationArmTest, TwoLinkCoriolisIsSpong) {
-  // Spec §10: C q̇ = [−β(2q̇1q̇2 + q̇2²), βq̇1²], β = m2 l1 l2 sin q2.
+  // docs/teleoperation.md §5: C q̇ = [−β(2q̇1q̇2 + q̇2²), βq̇1²], β = m2 l1 l2 sin q2.
   const double m2 = 0.3185, l1 = 0.38, l2 = 0.38;
   const tp::PlanarArm arm = tp::make_2r_arm(3.2409, m2, l1, l2);
   std::mt19937_64 rng(11);
@@ -191,9 +191,9 @@ TEST(TeleoperationArmTest, UnforcedUndampedArmConservesEnergy) {
   }
 }
 
-// ---- inertia bounds (spec §1 table, printed to 10 digits) --------------------------------
+// ---- inertia bounds (docs/teleoperation.md §1, printed to 10 digits) ---------------------
 
-TEST(TeleoperationInertiaTest, PaperBoundsReproduceTheSpecTable) {
+TEST(TeleoperationInertiaTest, PaperBoundsReproduceThePrintedValues) {
   const tp::TeleoperationProblem p = tp::paper_teleoperation();
   const tp::InertiaBounds m = tp::inertia_bounds(p.master);
   const tp::InertiaBounds s = tp::inertia_bounds(p.slave);
@@ -201,7 +201,7 @@ TEST(TeleoperationInertiaTest, PaperBoundsReproduceTheSpecTable) {
   EXPECT_NEAR(m.rho2, 0.9668906137, 1e-9);
   EXPECT_NEAR(s.rho1, 0.0323364150, 1e-9);
   EXPECT_NEAR(s.rho2, 0.6656065450, 1e-9);
-  // Both extremes at q2 = 0 (spec §1), where the closed form is exact.
+  // Both extremes at q2 = 0 (docs/teleoperation.md §1), where the closed form is exact.
   for (const auto* b : {&m, &s}) {
     EXPECT_NEAR(std::remainder(b->q_min(1), 2 * std::numbers::pi), 0, 1e-6);
     EXPECT_NEAR(std::remainder(b->q_max(1), 2 * std::numbers::pi), 0, 1e-6);
@@ -349,7 +349,7 @@ TEST(TeleoperationDataTest, BadInputNamesTheKey) {
   }
 }
 
-// ---- the simulation (spec §10) -----------------------------------------------------------
+// ---- the simulation (docs/teleoperation.md §5) ------------------------------------------
 
 TEST(TeleoperationSimulationTest, ChristoffelFormMatchesTheSimulatorsCoriolisVector) {
   // The simulator uses C q̇ = Σ m_i J_iᵀ J̇_i q̇; check it through a zero-delay, zero-gain run
@@ -388,7 +388,8 @@ TEST(TeleoperationSimulationTest, ChristoffelFormMatchesTheSimulatorsCoriolisVec
 }
 
 TEST(TeleoperationSimulationTest, PaperScenarioSlaveHoldsTheWallAndErrorDecays) {
-  // The whole reconstructed scenario of spec §10, once (40 s of simulated time; data/paper.toml).
+  // The whole reconstructed scenario of docs/teleoperation.md §5, once (40 s of simulated time;
+  // data/paper.toml).
   const tp::TeleoperationProblem p = tp::paper_teleoperation();
   const tp::SimulationResult r = tp::simulate(p);
   const tp::TimeSeries& ts = r.series;
@@ -397,7 +398,8 @@ TEST(TeleoperationSimulationTest, PaperScenarioSlaveHoldsTheWallAndErrorDecays) 
   ASSERT_TRUE(r.first_contact_seconds.has_value());
   const double contact = *r.first_contact_seconds;
   EXPECT_LT(contact, p.simulation.force_end_seconds);
-  // During contact the slave stays at the wall within 1 mm (spec: y = 0.5000, max 0.50023).
+  // During contact the slave stays at the wall within 1 mm (reference run: y = 0.5000, max
+  // 0.50023).
   EXPECT_LE(r.max_slave_y, p.simulation.wall_y + 1e-3);
   for (std::size_t i = 0; i < ts.size(); ++i) {
     if (ts.t[i] < contact + 1.0 || ts.t[i] > p.simulation.force_end_seconds) continue;

@@ -1,5 +1,6 @@
-// Near-degenerate feasibility SDPs of the kind the analysis modules produce, exported by the
-// spec authors (tests/data/specs/README.md). The status must be right, never a false one.
+// Near-degenerate feasibility SDPs of the kind the analysis modules produce, exported by
+// independent reference implementations (tests/data/specs/README.md). The status must be right,
+// never a false one.
 #include <gtest/gtest.h>
 
 #include <filesystem>
