@@ -1,4 +1,4 @@
-// `delaylmi place FILE`: the LMI pole placement of belotti_lmi_placement.md on a receptance
+// `delaylmi place FILE`: the LMI pole placement of docs/lmi-placement.md on a receptance
 // problem file. The receptance stage assigns the poles (k0, V); the LMI synthesis picks kr so
 // that every other root of the delayed loop is certified left of −α; the design is checked by
 // the spectrum of the delayed closed loop, Ms and the Nyquist winding.
@@ -43,7 +43,7 @@ struct Overrides {
   std::optional<int> max_iterations;
   std::optional<double> wall_seconds;
   bool ms_constraint = false;
-  bool delay_scale = true;  // also compute the certified delay-scale interval (spec §5)
+  bool delay_scale = true;  // also compute the certified delay-scale interval (docs/lmi-placement.md §3.7)
   std::string solver;  // overrides placement.solver
 };
 
@@ -130,7 +130,7 @@ int run(const std::string& file, const std::string& json_path, const Overrides& 
   if (print) {
     fmt::print("problem: {}\n", p.name);
     fmt::print("method: LMI placement (Bessel-Legendre LK functional, Finsler synthesis; spec "
-               "belotti_lmi_placement.md)\n");
+               "docs/lmi-placement.md)\n");
     fmt::print("plant N = {}, tau_f = {} s, tau_g = {} s; time scale T = {} s\n",
                p.plant->dofs(),
                p.delays.tau_f,
@@ -212,7 +212,7 @@ int run(const std::string& file, const std::string& json_path, const Overrides& 
                                                           : std::string("-"));
   }
 
-  // Certified delay-scale interval of the design (spec §5): delays c·τf, c·τg certified
+  // Certified delay-scale interval of the design (docs/lmi-placement.md §3.7): delays c·τf, c·τg certified
   // stable (α = 0) at the sharpening orders if any, else the design orders.
   json delay_scale = nullptr;
   if (ov.delay_scale) {

@@ -1,5 +1,5 @@
 // `delaylmi teleop simulate [FILE]`: the nonlinear closed-loop simulation of the bilateral
-// teleoperator (spec lk_teleoperation.md §10). Without FILE it runs the built-in paper case
+// teleoperator (docs/teleoperation.md §5). Without FILE it runs the built-in paper case
 // (problems/teleoperation/data/paper.toml). The `teleop` group itself lives in teleop.cpp.
 #include <chrono>
 #include <fstream>
@@ -36,7 +36,7 @@ struct SimulateOptions {
   bool quiet = false;
 };
 
-// The times at which spec §10 lists ‖qm − qs‖, and more for longer runs.
+// The times at which docs/teleoperation.md §5 lists ‖qm − qs‖, and more for longer runs.
 const std::vector<double> kReportTimes = {0, 5, 10, 15, 20, 25, 30, 35, 40, 50, 65, 80};
 
 nlohmann::json optional_json(const std::optional<double>& v) {
@@ -191,7 +191,7 @@ int run_simulate(const SimulateOptions& o, nlohmann::json& result) {
 void add_teleop_simulate(CLI::App& teleop) {
   auto* cmd = teleop.add_subcommand(
       "simulate",
-      "Nonlinear closed-loop simulation of the bilateral teleoperator (spec §10); without FILE "
+      "Nonlinear closed-loop simulation of the bilateral teleoperator (docs/teleoperation.md §5); without FILE "
       "the built-in paper case");
   auto opts = std::make_shared<SimulateOptions>();
   cmd->add_option("FILE", opts->file, "Teleoperation problem (.toml, format of paper.toml)")

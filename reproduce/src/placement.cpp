@@ -1,5 +1,5 @@
 // Rows of `delaylmi reproduce` for the LMI pole placement (issue 6, spec
-// belotti_lmi_placement.md) on the two test cases of the flexible arm: the paper's robust gain
+// docs/lmi-placement.md) on the two test cases of the flexible arm: the paper's robust gain
 // (Araújo et al. 2021: decay rate from its published roots, Ms target) next to the LMI design
 // computed in this run (certified α, true decay rate from the spectrum, Ms). The spec's own LMI
 // reference values (§6.3, cvxopt) are given in the note.
@@ -56,7 +56,7 @@ std::vector<Row> placement_rows(const Options& options) {
     const std::string group = fmt::format("LMI placement TC{}", tc);
 
     if (options.quick) {
-      // Smoke: the analysis LMI of the published gain at (2,1) (spec §4: μ = 0.1022 / 0.1283).
+      // Smoke: the analysis LMI of the published gain at (2,1) (docs/lmi-placement.md §6.1: μ = 0.1022 / 0.1283).
       const auto t0 = std::chrono::steady_clock::now();
       const pl::AnalysisReport r = pl::analyse(model, k_pub, {});
       const double spec_mu = tc == 1 ? 0.1022 : 0.1283;
@@ -69,7 +69,7 @@ std::vector<Row> placement_rows(const Options& options) {
                        : Status::kDiffers,
                    "",
                    seconds_since(t0),
-                   fmt::format("certified: {}; spec §4: {:.4f}", r.certified(), spec_mu)};
+                   fmt::format("certified: {}; docs/lmi-placement.md §6.1: {:.4f}", r.certified(), spec_mu)};
       rows.push_back(row);
       continue;
     }
@@ -86,7 +86,7 @@ std::vector<Row> placement_rows(const Options& options) {
                     lower ? Status::kOk : Status::kDiffers,
                     lower ? "(lower bound)" : "",
                     seconds_since(t_pub),
-                    fmt::format("spec §5: {} 1/s; Ms of this k {:.3f}",
+                    fmt::format("docs/lmi-placement.md §6.1: {} 1/s; Ms of this k {:.3f}",
                                 tc == 1 ? "4.737" : "3.835",
                                 rob_pub.ms)});
 
@@ -112,7 +112,7 @@ std::vector<Row> placement_rows(const Options& options) {
          confirmed ? Status::kOk : Status::kFailed,
          confirmed ? "(certified, spectrum agrees)" : "",
          seconds,
-         fmt::format("orders ({},{}), {} iterations, {} SDPs; |Gk - y| = {:.1e}; spec §6.3: "
+         fmt::format("orders ({},{}), {} iterations, {} SDPs; |Gk - y| = {:.1e}; docs/lmi-placement.md §6: "
                      "{:.3f} / {:.3f}",
                      s.orders.n1,
                      s.orders.n2,
@@ -128,7 +128,7 @@ std::vector<Row> placement_rows(const Options& options) {
                     rob.ms <= t.ms ? Status::kOk : Status::kDiffers,
                     rob.ms <= t.ms ? "(meets the target)" : "(above the target)",
                     0,
-                    fmt::format("spec §6.3: {:.3f}; the paper's robust k has Ms {:.3f}",
+                    fmt::format("docs/lmi-placement.md §6: {:.3f}; the paper's robust k has Ms {:.3f}",
                                 ref.ms,
                                 rob_pub.ms)});
     if (rob.ms <= t.ms) continue;

@@ -1,7 +1,7 @@
 // Rows of `delaylmi reproduce` for the receptance method on the two-link flexible arm (Araújo
 // et al., Appl. Sci. 11 (2021) 9907): published values from problems/flexarm next to the values
 // computed in this run. Tolerances: gains ±1 unit of the 4th printed decimal; roots 0.2 % of
-// |p| + 0.002 (the model reproduces the paper's frequencies to ≈0.05 %, spec §1).
+// |p| + 0.002 (the model reproduces the paper's frequencies to ≈0.05 %, docs/receptance.md §7).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -170,7 +170,7 @@ std::vector<Row> receptance_rows(const Options& options) {
       std::string e;
       for (const cd x : m.extra) e += (e.empty() ? "" : ", ") + show_root(x);
       r.note +=
-          fmt::format("; not in the paper's table: {} (spec §6: latent roots omitted there)", e);
+          fmt::format("; not in the paper's table: {} (docs/receptance.md §7: latent roots omitted there)", e);
     }
     return r;
   };
@@ -191,7 +191,7 @@ std::vector<Row> receptance_rows(const Options& options) {
       worst = std::max(worst, best / (2e-3 * std::abs(q) + 2e-3));
     }
     r.status = worst <= 1 ? Status::kOk : Status::kDiffers;
-    r.note = "m1 = 0.030 and c22 = 3.0e-4 recovered (spec §1); mode 2 is 0.05 % off the paper's";
+    r.note = "m1 = 0.030 and c22 = 3.0e-4 recovered (docs/receptance.md §7); mode 2 is 0.05 % off the paper's";
     return r;
   });
 
@@ -240,7 +240,7 @@ std::vector<Row> receptance_rows(const Options& options) {
         r.published = tc.k_printed;
         r.computed = fmt::format("g = {}", show_gain(g, 4));
         r.status = Status::kNotReproducible;
-        r.reason = "(spec §6: g garbled)";
+        r.reason = "(docs/receptance.md §7: g garbled)";
         r.note = "g completed from the assignment with the published f";
         return r;
       });
@@ -273,7 +273,7 @@ std::vector<Row> receptance_rows(const Options& options) {
       r.computed = modes(s);
       r.status = Status::kDiffers;
       r.note =
-          "from the computed roots; the paper's damping ratios are rounded differently (spec §6)";
+          "from the computed roots; the paper's damping ratios are rounded differently (docs/receptance.md §7)";
       return r;
     });
     std::vector<rc::OptimizerKind> kinds{rc::OptimizerKind::kGeneticAlgorithm};
@@ -297,7 +297,7 @@ std::vector<Row> receptance_rows(const Options& options) {
                                  show_gain(d.k, 4),
                                  show_roots(s));
         r.status = d.target_met && s.stable() ? Status::kOk : Status::kFailed;
-        r.note = fmt::format("{} evaluations; k is not unique (a 1-D curve, spec §4)",
+        r.note = fmt::format("{} evaluations; k is not unique (a 1-D curve, docs/receptance.md §3)",
                              d.outcome.evaluations);
         return r;
       });

@@ -226,7 +226,7 @@ void arm_rows(Rows& rows) {
   rows.real("K_ap, poles -2±6i, -3±4i, -8, -10",
             pub.at("K_place"),
             entries(k98.K),
-            "g = 9.8 (spec §3.1)",
+            "g = 9.8 (docs/statespace.md §3)",
             t);
   t = timed([&] { k981 = ss::place(code.A, code.B, d.place_poles); });
   rows.real("K_ap with g = 9.81",
@@ -292,7 +292,7 @@ void arm_rows(Rows& rows) {
                  "1.18, 0.018, 0.30",
                  "-",
                  Status::kNotReproducible,
-                 "(spec §3.8)",
+                 "(docs/statespace.md §3)",
                  "read off a figure whose case is unclear");
 }
 

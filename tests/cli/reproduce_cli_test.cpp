@@ -78,7 +78,7 @@ TEST_F(ReproduceCliTest, TableAndListingFit120Columns) {
   EXPECT_NE(out.find("\nstatespace: "), std::string::npos);
   EXPECT_NE(out.find(" ok, "), std::string::npos);
   EXPECT_NE(out.find("\nNotes\n"), std::string::npos);
-  EXPECT_NE(out.find("status  not reproducible (spec §3.8)"), std::string::npos);
+  EXPECT_NE(out.find("status  not reproducible (docs/statespace.md §3)"), std::string::npos);
   // The notes are not in the table (before the listing).
   const std::string table = out.substr(0, out.find("\nNotes\n"));
   EXPECT_EQ(table.find("MATLAB damp"), std::string::npos);

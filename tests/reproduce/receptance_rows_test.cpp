@@ -1,6 +1,6 @@
 // The receptance rows of `delaylmi reproduce` (quick: the genetic algorithm only): the flexible
 // arm's poles, k0 and roots reproduced; the damping ratios differ (rounded differently in the
-// paper) and the garbled g is not reproducible (spec §6).
+// paper) and the garbled g is not reproducible (docs/receptance.md §7).
 #include <string>
 
 #include <gtest/gtest.h>
@@ -31,7 +31,7 @@ TEST(ReproduceReceptance, QuickRowsAndStatuses) {
   }
   const rp::Row g = row(rows, "TC2 robust g (from G k = y)");
   EXPECT_EQ(g.status, rp::Status::kNotReproducible);
-  EXPECT_EQ(rp::status_label(g), "not reproducible (spec §6: g garbled)");
+  EXPECT_EQ(rp::status_label(g), "not reproducible (docs/receptance.md §7: g garbled)");
   const rp::Tally t = rp::tally(rows);
   EXPECT_EQ(t.ok, 12);
   EXPECT_EQ(t.differs, 2);

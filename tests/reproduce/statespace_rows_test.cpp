@@ -1,6 +1,6 @@
 // The state-space rows of `delaylmi reproduce` (table-tennis arm and DC-motor joint; the same
 // rows quick or not): every published number reached with the digits printed, except the
-// transition matrices (not in the data) and a value read off a figure (spec §3.8).
+// transition matrices (not in the data) and a value read off a figure (docs/statespace.md §3).
 #include <string>
 
 #include <gtest/gtest.h>
@@ -29,7 +29,7 @@ TEST(ReproduceStatespace, RowsAndStatuses) {
   EXPECT_EQ(rp::status_label(phi), "not compared");
   const rp::Row sizing = row(rows, "sizing: 1.18 m/s within 0.018 s, < 30 cm");
   EXPECT_EQ(sizing.status, rp::Status::kNotReproducible);
-  EXPECT_EQ(sizing.reason, "(spec §3.8)");
+  EXPECT_EQ(sizing.reason, "(docs/statespace.md §3)");
 
   const rp::Row den = row(rows, "den(s) (eq. 6.1)");
   EXPECT_EQ(den.status, rp::Status::kOk);
