@@ -1,0 +1,50 @@
+#pragma once
+/// \file
+/// The whole analysis of a linear system with one delay, as `delaylmi delay` runs it: the exact
+/// crossing analysis (crossings.hpp) and, for each Legendre order N, the certified delay range
+/// of the Bessel–Legendre hierarchy (bessel_legendre_hierarchy.hpp), compared with each other.
+
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include "analysis/delay/bessel_legendre_hierarchy.hpp"
+#include "analysis/delay/crossings.hpp"
+
+namespace delaylmi::analysis::delay {
+
+struct DelaySystemOptions {
+  std::vector<int> orders{0, 1, 2, 3};
+  HierarchyOptions hierarchy;
+  /// The search; lower_end is switched on by the analysis when A + Ad is not Hurwitz (the
+  /// system can only be stable for delays bounded away from 0).
+  SearchSettings search;
+  ExactSettings exact;
+};
+
+struct HierarchyRow {
+  HierarchyBound bound;
+  /// 100·(exact − certified)/exact for the upper end, against the exact interval that holds the
+  /// start delay (engaged when both exist).
+  std::optional<double> gap_percent;
+  /// A certified end lies outside the exact interval (above its upper or below its lower end):
+  /// the LMI certified an unstable delay, which would be a soundness bug (never expected).
+  bool outside_exact = false;
+};
+
+struct DelaySystemReport {
+  ExactReport exact;
+  /// The exact stability interval that holds the start delay (the one the search explores).
+  std::optional<StabilityInterval> explored_interval;
+  bool lower_end_searched = false;
+  std::vector<HierarchyRow> rows;  // one per order, in the order given
+  double seconds = 0;
+};
+
+/// Throws InvalidDelaySystem for invalid data or options, an order outside 0..8, or several
+/// delays ("not yet supported"). `progress` gets (N, step) for every SDP.
+[[nodiscard]] DelaySystemReport analyse_delay_system(
+    const LinearDelaySystem& system, const DelaySystemOptions& options = {},
+    const std::function<void(int, const SearchStep&)>& progress = {});
+
+}  // namespace delaylmi::analysis::delay
