@@ -39,6 +39,7 @@ int main(int argc, char** argv) {
   delaylmi::cli::register_place(app);
   delaylmi::cli::register_statespace(app);
   delaylmi::cli::register_teleop(app);
+  delaylmi::cli::register_delay(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::RuntimeError& e) {

@@ -20,6 +20,7 @@ void register_receptance(CLI::App& app);
 void register_statespace(CLI::App& app);
 void register_teleop(CLI::App& app);
 void register_place(CLI::App& app);
+void register_delay(CLI::App& app);
 void add_teleop_simulate(CLI::App& teleop);
 
 }  // namespace delaylmi::cli

@@ -1,0 +1,284 @@
+// `delaylmi delay FILE.toml`: a linear system with one delay of the user's own — the exact
+// crossing delays and stability intervals, and the certified delay range of each order of the
+// Bessel–Legendre hierarchy (docs/delay-systems.md).
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <new>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <fmt/core.h>
+#include <nlohmann/json.hpp>
+
+#include <analysis/delay/delay_system_analysis.hpp>
+#include <problems/delay_system/delay_system_problem.hpp>
+
+#include "commands/commands.hpp"
+#include "commands/json_file.hpp"
+#include "commands/plot.hpp"
+
+namespace delaylmi::cli {
+namespace {
+
+namespace dl = analysis::delay;
+namespace ds = problems::delay_system;
+
+struct Options {
+  std::string file;
+  std::vector<int> orders;  // empty: the file's
+  std::optional<double> tolerance;
+  std::string method = "power-law";
+  bool compare = false;
+  std::string json;
+  std::string plot;
+  std::string plot_data;
+  bool verbose = false;
+  bool quiet = false;
+};
+
+nlohmann::json opt(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+
+std::string fmt_opt(const std::optional<double>& v, const char* none = "-") {
+  return v ? fmt::format("{:.5f}", *v) : std::string(none);
+}
+
+const char* evidence(const dl::HierarchyTest& t) {
+  return t.proved_feasible ? "proved" : t.numerically_feasible ? "numerically verified"
+                                                               : "not verified";
+}
+
+// The certified range of one row: "6.05922" (from 0) or "[0.10017, 1.71223]".
+std::string range(const dl::HierarchyBound& b) {
+  if (!b.certified_at_start) return "not certified";
+  std::string up = b.upper.at_limit ? fmt::format("≥ {:.5f}", *b.upper.certified)
+                                    : fmt_opt(b.upper.certified);
+  if (!b.lower) return up;
+  std::string lo = b.lower->at_limit ? fmt::format("≤ {:.5f}", *b.lower->certified)
+                                     : fmt_opt(b.lower->certified);
+  return fmt::format("[{}, {}]", lo, up);
+}
+
+nlohmann::json end_json(const dl::SearchEnd& e) {
+  return {{"certified", opt(e.certified)},
+          {"failed", opt(e.failed)},
+          {"converged", e.converged},
+          {"at_limit", e.at_limit}};
+}
+
+nlohmann::json certificate_json(const dl::HierarchyTest& t) {
+  return {{"delay", t.delay},
+          {"evidence", evidence(t)},
+          {"proved", t.proved_feasible},
+          {"verified_margin", opt(t.verified_margin)},
+          {"proved_margin", opt(t.proved_margin)},
+          {"solver_margin", opt(t.margin)},
+          {"status", lmi::to_string(t.status)}};
+}
+
+void plot_bounds(const Options& o, const ds::DelaySystemProblem& p,
+                 const dl::DelaySystemReport& r) {
+  std::filesystem::create_directories(o.plot);
+  const std::filesystem::path out = std::filesystem::path(o.plot) / "delay_bounds.svg";
+  const PlotData bounds{"bounds.dat", [&](std::ostream& s) {
+                          for (const dl::HierarchyRow& row : r.rows) {
+                            if (row.bound.upper.certified && row.bound.certified_at_start)
+                              s << fmt::format("{} {:.10g}\n", row.bound.order,
+                                               *row.bound.upper.certified);
+                          }
+                        }};
+  const std::optional<double> exact =
+      r.explored_interval ? r.explored_interval->upper : std::nullopt;
+  const PlotTerminal term = plot_terminal(out);
+  const PlotResult res = run_gnuplot(
+      {bounds},
+      [&](const std::filesystem::path& dir) {
+        std::string s = fmt::format(
+            "set terminal {} size 800,500\nset output {}\nset title '{}'\nset xlabel 'order N'\n"
+            "set ylabel 'certified max delay'\nset grid\nset key bottom right\n",
+            term.terminal, gnuplot_path(term.output),
+            p.title.empty() ? std::string("Bessel-Legendre hierarchy") : p.title);
+        s += fmt::format("plot {} using 1:2 with linespoints title 'certified (LMI)'",
+                         gnuplot_path(dir / bounds.name));
+        if (exact) s += fmt::format(", {:.10g} with lines dashtype 2 title 'exact'", *exact);
+        return s + "\n";
+      },
+      o.plot_data);
+  if (!o.quiet) {
+    fmt::print("{}\n", res.outcome == PlotOutcome::kWritten
+                           ? fmt::format("plot written to {}", term.output.string())
+                           : fmt::format("no plot: {}", res.message));
+  }
+}
+
+int run(const Options& o) {
+  ds::DelaySystemProblem p;
+  dl::DelaySystemReport r;
+  std::optional<dl::DelaySystemReport> bisection;
+  try {
+    p = ds::load_delay_system(o.file);
+    dl::DelaySystemOptions opts;
+    opts.orders = o.orders.empty() ? p.orders : o.orders;
+    opts.search.start_delay = p.start_delay;
+    opts.search.tolerance = o.tolerance.value_or(p.tolerance);
+    opts.search.method =
+        o.method == "bisection" ? dl::SearchMethod::kBisection : dl::SearchMethod::kPowerLaw;
+    const auto progress = [&](int N, const dl::SearchStep& s) {
+      if (o.verbose) {
+        fmt::print(stderr, "N={} SDP {:>3} {:<6} h = {:.6f}  margin {:>11}  {}\n", N, s.sdp,
+                   dl::to_string(s.phase), s.delay,
+                   s.margin ? fmt::format("{:.3e}", *s.margin) : std::string("none"),
+                   s.feasible ? (s.proved ? "proved" : "numerically verified") : "not certified");
+      }
+    };
+    r = dl::analyse_delay_system(p.system, opts, progress);
+    if (o.compare) {
+      opts.search.method = opts.search.method == dl::SearchMethod::kBisection
+                               ? dl::SearchMethod::kPowerLaw
+                               : dl::SearchMethod::kBisection;
+      bisection = dl::analyse_delay_system(p.system, opts);
+    }
+  } catch (const std::bad_alloc&) {
+    fmt::print(stderr, "error: {}: out of memory\n", o.file);
+    return kExitFailure;
+  } catch (const std::invalid_argument& e) {  // DelaySystemDataError, InvalidDelaySystem
+    fmt::print(stderr, "error: {}: {}\n", o.file, e.what());
+    return kExitInvalidInput;
+  }
+  const dl::ExactReport& ex = r.exact;
+  if (!o.quiet) {
+    fmt::print("{}\n", p.title.empty() ? o.file : p.title);
+    fmt::print("exact ({}): unstable roots at h = 0+: {}; ", dl::to_string(ex.outcome),
+               ex.unstable_at_zero);
+    if (ex.delay_independent) {
+      fmt::print("no crossing: stable for every delay\n");
+    } else {
+      fmt::print("delay margin {}\n", fmt_opt(ex.delay_margin, "none"));
+    }
+    for (const dl::StabilityInterval& iv : ex.stability_intervals) {
+      fmt::print("  stable for h in ({:.6f}, {})\n", iv.lower,
+                 iv.upper ? fmt::format("{:.6f}", *iv.upper) : std::string("inf"));
+    }
+    std::size_t shown = 0;
+    for (const dl::Crossing& c : ex.crossings) {
+      if (c.delay > 3 * (ex.crossings.front().delay + 1) || ++shown > 6) break;
+      fmt::print("  crossing h = {:.6f}  omega = {:.6f}  {}\n", c.delay, c.omega,
+                 dl::to_string(c.direction));
+    }
+    if (!ex.note.empty()) fmt::print("  note: {}\n", ex.note);
+    const std::string exact_col =
+        r.explored_interval && r.explored_interval->upper
+            ? fmt::format("{:.5f}", *r.explored_interval->upper) : std::string("-");
+    fmt::print("\n{:>2}  {:<22} {:<21} {:>7} {:<27} {:>4}{} {:>8} {:>9} {:>7}\n", "N",
+               "certified delay", "evidence", "scalars", "blocks", "SDPs",
+               bisection ? fmt::format(" {:>6}", o.method == "bisection" ? "model" : "bisect")
+                         : std::string(),
+               "seconds", "exact", "gap %");
+    for (std::size_t i = 0; i < r.rows.size(); ++i) {
+      const dl::HierarchyRow& row = r.rows[i];
+      const dl::HierarchyBound& b = row.bound;
+      fmt::print("{:>2}  {:<22} {:<21} {:>7} {:<27} {:>4}{} {:>8.3f} {:>9} {:>7}{}\n", b.order,
+                 range(b), b.certified_at_start ? evidence(b.upper.at_certified) : "-", b.scalars,
+                 b.blocks, b.sdps,
+                 bisection ? fmt::format(" {:>6}", bisection->rows[i].bound.sdps) : std::string(),
+                 b.seconds, exact_col,
+                 row.gap_percent ? fmt::format("{:.3f}", *row.gap_percent) : std::string("-"),
+                 row.outside_exact ? "  OUTSIDE THE EXACT INTERVAL" : "");
+    }
+    fmt::print("(search: {}, tolerance {:g} relative; each SDP certifies its own delay)\n",
+               o.method, o.tolerance.value_or(p.tolerance));
+  }
+  if (!o.plot.empty()) {
+    try {
+      plot_bounds(o, p, r);
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "error: --plot {}: {}\n", o.plot, e.what());
+      return kExitFailure;
+    }
+  }
+  nlohmann::json j;
+  j["file"] = o.file;
+  j["title"] = p.title;
+  j["exact_outcome"] = dl::to_string(ex.outcome);
+  j["exact_note"] = ex.note;
+  j["unstable_at_zero"] = ex.unstable_at_zero;
+  j["stable_at_zero"] = ex.stable_at_zero;
+  j["delay_margin"] = opt(ex.delay_margin);
+  j["delay_independent"] = ex.delay_independent;
+  j["delay_cap"] = ex.delay_cap;
+  j["crossings"] = nlohmann::json::array();
+  for (const dl::Crossing& c : ex.crossings) {
+    j["crossings"].push_back({{"delay", c.delay},
+                              {"omega", c.omega},
+                              {"direction", dl::to_string(c.direction)},
+                              {"rate", c.rate},
+                              {"multiplicity", c.multiplicity},
+                              {"residual", c.residual}});
+  }
+  j["stability_intervals"] = nlohmann::json::array();
+  for (const dl::StabilityInterval& iv : ex.stability_intervals)
+    j["stability_intervals"].push_back({{"lower", iv.lower}, {"upper", opt(iv.upper)}});
+  j["search"] = {{"method", o.method}, {"tolerance", o.tolerance.value_or(p.tolerance)},
+                 {"start_delay", p.start_delay}, {"lower_end", r.lower_end_searched}};
+  j["hierarchy"] = nlohmann::json::array();
+  for (std::size_t i = 0; i < r.rows.size(); ++i) {
+    const dl::HierarchyRow& row = r.rows[i];
+    const dl::HierarchyBound& b = row.bound;
+    nlohmann::json h{{"order", b.order},
+                     {"certified_at_start", b.certified_at_start},
+                     {"max_delay", b.certified_at_start ? opt(b.upper.certified) : nullptr},
+                     {"upper", end_json(b.upper)},
+                     {"lower", b.lower ? end_json(*b.lower) : nlohmann::json(nullptr)},
+                     {"proved", b.certified_at_start && b.upper.at_certified.proved_feasible},
+                     {"scalars", b.scalars},
+                     {"blocks", b.blocks},
+                     {"phi_order", b.phi_order},
+                     {"sdps", b.sdps},
+                     {"seconds", b.seconds},
+                     {"gap_percent", opt(row.gap_percent)},
+                     {"outside_exact", row.outside_exact},
+                     {"message", b.message}};
+    if (b.certified_at_start) h["certificate"] = certificate_json(b.upper.at_certified);
+    if (b.lower && b.lower->certified) h["lower_certificate"] = certificate_json(b.lower->at_certified);
+    if (bisection) h["comparison_sdps"] = bisection->rows[i].bound.sdps;
+    j["hierarchy"].push_back(h);
+  }
+  j["seconds"] = r.seconds;
+  write_json(o.json, j);
+  return kExitOk;
+}
+
+}  // namespace
+
+void register_delay(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "delay",
+      "A linear system x' = A x + Ad x(t-h) from a TOML file: exact crossing delays and "
+      "stability intervals, certified delays of the Bessel-Legendre hierarchy");
+  auto o = std::make_shared<Options>();
+  cmd->add_option("FILE", o->file, "Problem file (.toml; [system], [analysis])")->required();
+  cmd->add_option("--orders", o->orders, "Legendre orders N, e.g. 0,1,2 (default: the file's)")
+      ->delimiter(',')
+      ->check(CLI::Range(0, dl::kMaxLegendreOrder));
+  cmd->add_option("--tol", o->tolerance, "Relative tolerance of the delay search (default 1e-4)")
+      ->check(CLI::Range(1e-12, 0.5));
+  cmd->add_option("--method", o->method, "power-law (default) or bisection")
+      ->check(CLI::IsMember({"power-law", "bisection"}));
+  cmd->add_flag("--compare", o->compare, "Also run the other search and print its SDP counts");
+  add_json_option(cmd, o->json, "the results");
+  cmd->add_option("--plot", o->plot, "Write DIR/delay_bounds.svg: bound against N (gnuplot)");
+  add_plot_data_option(cmd, o->plot_data)->needs(cmd->get_option("--plot"));
+  cmd->add_flag("--verbose", o->verbose, "One line per SDP on stderr");
+  cmd->add_flag("--quiet", o->quiet, "Print nothing but errors (and --json -)");
+  cmd->callback([o] {
+    const int code = run(*o);
+    if (code != kExitOk) throw CLI::RuntimeError(code);
+  });
+}
+
+}  // namespace delaylmi::cli

@@ -1,0 +1,108 @@
+// `delaylmi delay FILE`: exit codes and JSON keys (not the wording).
+#include <cmath>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "support/cli.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+class DelayCliTest : public delaylmi::test::CliTest {
+ protected:
+  fs::path write(const std::string& name, const std::string& text) const {
+    const fs::path p = dir_ / name;
+    std::ofstream(p) << text;
+    return p;
+  }
+  nlohmann::json json(const std::string& name) const {
+    return nlohmann::json::parse(read(dir_ / name));
+  }
+};
+
+const fs::path kData = fs::path(DELAYLMI_TEST_DATA_DIR) / ".." / ".." / "problems" /
+                       "delay_system" / "data";
+
+TEST_F(DelayCliTest, Benchmark1) {
+  const fs::path out = dir_ / "out.json";
+  ASSERT_EQ(run("delay '" + (kData / "seuret2015_example1.toml").string() +
+                "' --orders 0,1 --json '" + out.string() + "'"),
+            0)
+      << read(dir_ / "stderr");
+  const nlohmann::json j = json("out.json");
+  EXPECT_NEAR(j.at("delay_margin").get<double>(), 6.1725, 1e-4);  // printed truncated
+  EXPECT_FALSE(j.at("delay_independent").get<bool>());
+  ASSERT_FALSE(j.at("crossings").empty());
+  EXPECT_EQ(j.at("crossings")[0].at("direction"), "destabilising");
+  EXPECT_TRUE(j.at("crossings")[0].contains("omega"));
+  ASSERT_EQ(j.at("stability_intervals").size(), 1u);
+  const nlohmann::json& h = j.at("hierarchy");
+  ASSERT_EQ(h.size(), 2u);
+  EXPECT_EQ(h[0].at("order"), 0);
+  EXPECT_NEAR(h[0].at("max_delay").get<double>(), 4.472, 1e-3);
+  EXPECT_NEAR(h[1].at("max_delay").get<double>(), 6.059, 1e-3);
+  for (const auto& row : h) {
+    EXPECT_TRUE(row.at("proved").get<bool>());
+    EXPECT_GT(row.at("sdps").get<int>(), 0);
+    EXPECT_GT(row.at("scalars").get<int>(), 0);
+    EXPECT_TRUE(row.at("certificate").contains("proved_margin"));
+    EXPECT_FALSE(row.at("outside_exact").get<bool>());
+  }
+  // The table has one row per order.
+  EXPECT_NE(read(dir_ / "stdout").find("6.1725"), std::string::npos);
+}
+
+TEST_F(DelayCliTest, DelayIndependent) {
+  const fs::path f = write("indep.toml",
+                           "[system]\nA = [[-2.0, 0.0], [0.0, -3.0]]\nAd = [[0.5, 0.0], [0.0, 1.0]]\n"
+                           "[analysis]\norders = [0]\nstart_delay = 1.0\n");
+  ASSERT_EQ(run("delay '" + f.string() + "' --json - --quiet"), 0) << read(dir_ / "stderr");
+  const nlohmann::json j = nlohmann::json::parse(read(dir_ / "stdout"));
+  EXPECT_TRUE(j.at("delay_margin").is_null());
+  EXPECT_TRUE(j.at("delay_independent").get<bool>());
+  EXPECT_TRUE(j.at("crossings").empty());
+  // The LMI certifies up to the search's cap.
+  EXPECT_TRUE(j.at("hierarchy")[0].at("upper").at("at_limit").get<bool>());
+}
+
+TEST_F(DelayCliTest, BadInputIsExit2) {
+  const std::string a = "[system]\nA = [[-2.0, 0.0], [0.0, -0.9]]\n";
+  EXPECT_EQ(run("delay '" + write("a.toml", a + "Ad = [[1.0]]\n").string() + "'"), 2);
+  EXPECT_NE(read(dir_ / "stderr").find("system.Ad"), std::string::npos);
+  EXPECT_EQ(run("delay '" + write("b.toml", a + "Ad = [[0.0, 0.0], [0.0, 0.0]]\nfoo = 1\n").string() +
+                "'"),
+            2);
+  EXPECT_EQ(run("delay '" + write("c.toml", a +
+                                               "[[system.delay]]\nmatrix = [[0.0, 0.0], [0.0, 0.0]]\n"
+                                               "nominal = 1.0\n[[system.delay]]\n"
+                                               "matrix = [[0.0, 0.0], [0.0, 0.0]]\nnominal = 2.0\n")
+                               .string() +
+                "'"),
+            2);
+  EXPECT_NE(read(dir_ / "stderr").find("not yet supported"), std::string::npos);
+  EXPECT_EQ(run("delay '" + (dir_ / "missing.toml").string() + "'"), 2);
+  EXPECT_EQ(run("delay '" + (kData / "seuret2015_example1.toml").string() + "' --orders 9"), 2);
+}
+
+TEST_F(DelayCliTest, Benchmark2Interval) {
+  const fs::path out = dir_ / "out.json";
+  ASSERT_EQ(run("delay '" + (kData / "seuret2015_example2.toml").string() +
+                "' --orders 2 --json '" + out.string() + "'"),
+            0)
+      << read(dir_ / "stderr");
+  const nlohmann::json j = json("out.json");
+  EXPECT_TRUE(j.at("delay_margin").is_null());
+  EXPECT_FALSE(j.at("stable_at_zero").get<bool>());
+  const nlohmann::json& iv = j.at("stability_intervals")[0];
+  EXPECT_NEAR(iv.at("lower").get<double>(), 0.10017, 5e-6);
+  EXPECT_NEAR(iv.at("upper").get<double>(), 1.71785, 1e-5);  // printed truncated
+  const nlohmann::json& row = j.at("hierarchy")[0];
+  EXPECT_GE(row.at("lower").at("certified").get<double>(), iv.at("lower").get<double>());
+  EXPECT_LE(row.at("upper").at("certified").get<double>(), iv.at("upper").get<double>());
+}
+
+}  // namespace
