@@ -45,8 +45,9 @@ namespace {
 
 // The bound H predicted from the last certified delays h_i (moving towards the failed delay b)
 // and margins t_i > 0 by the model t = c·|H − h|^p: with three points, H makes the two slopes
-// p_12, p_23 of log t against log|H − h| equal (found by bisection between h_3 and b); with two,
-// the chord's zero (p = 1). nullopt when the data do not fit (margins not decreasing).
+// p_12, p_23 of log t against log|H − h| equal (found by bisection between h_3 and b), and the
+// prediction is the midpoint of that H and the chord's zero; with two points (or no such H before
+// b), the chord's zero (p = 1). nullopt when the margins do not decrease.
 std::optional<double> predicted_bound(const std::vector<std::pair<double, double>>& history,
                                       double b) {
   const std::size_t k = history.size();

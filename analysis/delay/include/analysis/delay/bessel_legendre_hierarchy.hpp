@@ -70,11 +70,11 @@ struct HierarchyTest {
 
 enum class SearchMethod {
   /// A safeguarded root finder on the verified margins t*(h) of the certified delays: the
-  /// bound predicted by the model t = c·|bound − h|^p through the last three (the chord with
-  /// two), one half-tolerance past it and kept inside the bracket; bisection without a model or
-  /// after a certified step that did not halve the bracket. (Regula falsi is not usable: on the
-  /// failed side t* is 0, not negative, whenever a singular non-strict solution exists, e.g.
-  /// from a stable subsystem — the first benchmark has one.)
+  /// midpoint of the chord's zero (last two) and of the bound of the law t = c·|bound − h|^p
+  /// fitted through the last three, one half-tolerance past it and kept inside the bracket;
+  /// bisection without a model or after a step that did not halve the bracket. (Regula falsi is
+  /// not usable: on the failed side t* is 0, not negative, whenever a singular non-strict
+  /// solution exists, e.g. from a stable subsystem — the first benchmark has one.)
   kPowerLaw,
   kBisection,  // the midpoint of the bracket
 };
