@@ -171,6 +171,13 @@ int run(const Options& o) {
                  dl::to_string(c.direction));
     }
     if (!ex.note.empty()) fmt::print("  note: {}\n", ex.note);
+    if (r.delay_independent_lmi) {
+      const dl::DelayIndependentTest& di = *r.delay_independent_lmi;
+      fmt::print("delay-independent LMI: {}\n",
+                 di.proved_feasible        ? "proved (stable for every delay)"
+                 : di.numerically_feasible ? "numerically verified (stable for every delay)"
+                                           : "not certified");
+    }
     const std::string exact_col =
         r.explored_interval && r.explored_interval->upper
             ? fmt::format("{:.5f}", *r.explored_interval->upper) : std::string("-");
@@ -223,6 +230,18 @@ int run(const Options& o) {
   j["stability_intervals"] = nlohmann::json::array();
   for (const dl::StabilityInterval& iv : ex.stability_intervals)
     j["stability_intervals"].push_back({{"lower", iv.lower}, {"upper", opt(iv.upper)}});
+  if (r.delay_independent_lmi) {
+    const dl::DelayIndependentTest& di = *r.delay_independent_lmi;
+    j["delay_independent_lmi"] = {{"feasible", di.feasible},
+                                  {"proved", di.proved_feasible},
+                                  {"numerically_feasible", di.numerically_feasible},
+                                  {"verified_margin", opt(di.verified_margin)},
+                                  {"proved_margin", opt(di.proved_margin)},
+                                  {"status", lmi::to_string(di.status)},
+                                  {"scalars", di.scalars}};
+  } else {
+    j["delay_independent_lmi"] = nullptr;
+  }
   j["search"] = {{"method", o.method}, {"tolerance", o.tolerance.value_or(p.tolerance)},
                  {"start_delay", p.start_delay}, {"lower_end", r.lower_end_searched}};
   j["hierarchy"] = nlohmann::json::array();

@@ -7,6 +7,7 @@
 
 #include <analysis/delay/bessel_legendre_hierarchy.hpp>
 #include <analysis/delay/crossings.hpp>
+#include <analysis/delay/delay_independent.hpp>
 
 namespace {
 
@@ -124,6 +125,23 @@ TEST(BesselLegendre, InvalidArguments) {
   dl::SearchSettings s;
   s.tolerance = 0;
   EXPECT_THROW((void)dl::hierarchy_max_delay(benchmark1(), 1, {}, s), dl::InvalidDelaySystem);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(DelayIndependentLmi, ProvedForADelayIndependentSystemOnly) {
+  Eigen::MatrixXd A(2, 2), Ad(2, 2);
+  A << -2, 0, 0, -3;
+  Ad << 0.5, 0, 0, 1;
+  const dl::DelayIndependentTest yes = dl::test_delay_independent({A, {{Ad, 1.0}}});
+  EXPECT_TRUE(yes.proved_feasible) << yes.message;
+  EXPECT_TRUE(dl::exact_delay_analysis({A, {{Ad, 1.0}}}).delay_independent);
+  // Benchmark 1 loses stability at 6.1725: the test must fail.
+  const dl::DelayIndependentTest no = dl::test_delay_independent(benchmark1());
+  EXPECT_FALSE(no.numerically_feasible);
+  EXPECT_FALSE(no.proved_feasible);
 }
 
 }  // namespace

@@ -36,6 +36,7 @@ TEST_F(DelayCliTest, Benchmark1) {
   const nlohmann::json j = json("out.json");
   EXPECT_NEAR(j.at("delay_margin").get<double>(), 6.1725, 1e-4);  // printed truncated
   EXPECT_FALSE(j.at("delay_independent").get<bool>());
+  EXPECT_FALSE(j.at("delay_independent_lmi").at("feasible").get<bool>());
   ASSERT_FALSE(j.at("crossings").empty());
   EXPECT_EQ(j.at("crossings")[0].at("direction"), "destabilising");
   EXPECT_TRUE(j.at("crossings")[0].contains("omega"));
@@ -65,6 +66,7 @@ TEST_F(DelayCliTest, DelayIndependent) {
   EXPECT_TRUE(j.at("delay_margin").is_null());
   EXPECT_TRUE(j.at("delay_independent").get<bool>());
   EXPECT_TRUE(j.at("crossings").empty());
+  EXPECT_TRUE(j.at("delay_independent_lmi").at("proved").get<bool>());
   // The LMI certifies up to the search's cap.
   EXPECT_TRUE(j.at("hierarchy")[0].at("upper").at("at_limit").get<bool>());
 }

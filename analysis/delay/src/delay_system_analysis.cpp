@@ -34,6 +34,9 @@ DelaySystemReport analyse_delay_system(const LinearDelaySystem& system,
       Eigen::EigenSolver<Eigen::MatrixXd>(system.zero_delay_matrix(), false).eigenvalues();
   search.lower_end = search.lower_end || lam.real().maxCoeff() >= 0;
   out.lower_end_searched = search.lower_end;
+  if (options.delay_independent_test && lam.real().maxCoeff() < 0) {
+    out.delay_independent_lmi = test_delay_independent(system, options.hierarchy);
+  }
   for (const int N : options.orders) {
     HierarchyRow row;
     row.bound = hierarchy_max_delay(

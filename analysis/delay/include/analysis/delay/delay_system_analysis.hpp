@@ -10,6 +10,7 @@
 
 #include "analysis/delay/bessel_legendre_hierarchy.hpp"
 #include "analysis/delay/crossings.hpp"
+#include "analysis/delay/delay_independent.hpp"
 
 namespace delaylmi::analysis::delay {
 
@@ -20,6 +21,8 @@ struct DelaySystemOptions {
   /// system can only be stable for delays bounded away from 0).
   SearchSettings search;
   ExactSettings exact;
+  /// Also solve the delay-independent LMI (delay_independent.hpp) when A + Ad is Hurwitz.
+  bool delay_independent_test = true;
 };
 
 struct HierarchyRow {
@@ -37,6 +40,8 @@ struct DelaySystemReport {
   /// The exact stability interval that holds the start delay (the one the search explores).
   std::optional<StabilityInterval> explored_interval;
   bool lower_end_searched = false;
+  /// The delay-independent LMI (engaged when solved: A + Ad Hurwitz and the option set).
+  std::optional<DelayIndependentTest> delay_independent_lmi;
   std::vector<HierarchyRow> rows;  // one per order, in the order given
   double seconds = 0;
 };

@@ -1,0 +1,33 @@
+#pragma once
+/// \file
+/// The delay-independent Lyapunov–Krasovskii test of ẋ = A x(t) + Ad x(t − h): with
+/// V = xᵀP x + ∫_{t−h}^t xᵀS x, stability for every h ≥ 0 follows from
+///   P ≻ 0, S ≻ 0,  [[AᵀP + PA + S, P Ad], [Adᵀ P, −S]] ≺ 0
+/// (e.g. Gu, Kharitonov & Chen, Stability of Time-Delay Systems, 2003, §3.4). Solved in margin
+/// form like the hierarchy: maximise t with P, S, −M ⪰ t·I and tr P + tr S = 1; proved when
+/// λmin > 0 is proved for the exact matrices at the returned point.
+
+#include <optional>
+#include <string>
+
+#include "analysis/delay/bessel_legendre_hierarchy.hpp"
+
+namespace delaylmi::analysis::delay {
+
+struct DelayIndependentTest {
+  bool feasible = false;              // the verdict HierarchyOptions::decide_on chose
+  bool numerically_feasible = false;  // every LMI's λmin, computed in double, is > 0
+  bool proved_feasible = false;       // λmin > 0 proved for the exact matrices
+  std::optional<double> verified_margin;
+  std::optional<double> proved_margin;
+  lmi::Status status = lmi::Status::kSolverFailure;
+  std::string message;
+  Eigen::Index scalars = 0;
+  double seconds = 0;
+};
+
+/// Throws InvalidDelaySystem for invalid data or several delays ("not yet supported").
+[[nodiscard]] DelayIndependentTest test_delay_independent(const LinearDelaySystem& system,
+                                                          const HierarchyOptions& options = {});
+
+}  // namespace delaylmi::analysis::delay
