@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
   delaylmi::cli::register_statespace(app);
   delaylmi::cli::register_teleop(app);
   delaylmi::cli::register_sweep(app);
+  delaylmi::cli::register_delay(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::RuntimeError& e) {

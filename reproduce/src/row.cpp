@@ -58,6 +58,7 @@ const std::vector<Group>& groups() {
       {"receptance", receptance_rows},
       {"placement", placement_rows},
       {"statespace", statespace_rows},
+      {"delay", delay_rows},
   };
   return all;
 }

@@ -36,6 +36,10 @@ std::vector<Row> placement_rows(const Options& options);
 /// Table-tennis arm and DC-motor joint, state-space design (issue 7).
 std::vector<Row> statespace_rows(const Options& options);
 
+/// Linear delay systems of the literature: exact delay margin and intervals, the Bessel–Legendre
+/// hierarchy (issue 32).
+std::vector<Row> delay_rows(const Options& options);
+
 /// Parses published roots such as "−2.461±36.167j, −5±38.177j (unstable)" (both members of
 /// each pair; parenthesised remarks skipped).
 std::vector<std::complex<double>> parse_published_roots(const std::string& text);
