@@ -53,7 +53,7 @@ TEST(ReproduceRow, GroupsHaveDistinctNamesAndProducers) {
     EXPECT_NE(g.rows, nullptr) << g.name;
   }
   EXPECT_EQ(names, (std::set<std::string>{"teleop", "sdplib", "receptance", "placement",
-                                          "statespace"}));
+                                          "statespace", "delay"}));
 }
 
 TEST(ReproduceRow, PublishedRootsBothMembersOfEachPair) {
