@@ -99,7 +99,7 @@ void plot_bounds(const Options& o, const ds::DelaySystemProblem& p,
       {bounds},
       [&](const std::filesystem::path& dir) {
         std::string s = fmt::format(
-            "set terminal {} size 800,500\nset output {}\nset title '{}'\nset xlabel 'order N'\n"
+            "set terminal {} noenhanced size 800,500\nset output {}\nset title '{}'\nset xlabel 'order N'\n"
             "set ylabel 'certified max delay'\nset grid\nset key bottom right\n",
             term.terminal, gnuplot_path(term.output),
             p.title.empty() ? std::string("Bessel-Legendre hierarchy") : p.title);

@@ -61,7 +61,7 @@ std::string write_plots(const std::filesystem::path& dir,
                     }});
   }
   const auto script = [&](const std::filesystem::path& d) {
-    std::string gp = "set terminal svg size 800,700 dynamic\nset grid\nset size ratio -1\n";
+    std::string gp = "set terminal svg noenhanced size 800,700 dynamic\nset grid\nset size ratio -1\n";
     gp += fmt::format("set output {}\n", gnuplot_path(dir / "nyquist.svg"));
     gp += fmt::format(
         "set title 'Nyquist curves of L(jw){}'\nset xrange [-2.5:1.5]\nset yrange [-2:2]\n",

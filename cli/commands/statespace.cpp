@@ -153,7 +153,7 @@ PlotResult plot_response(const Model& m,
       {data},
       [&](const std::filesystem::path& dir) {
         std::string script = fmt::format(
-            "set terminal {} size 900,600\nset output {}\nset title '{}'\nset xlabel 't [s]'\n"
+            "set terminal {} noenhanced size 900,600\nset output {}\nset title '{}'\nset xlabel 't [s]'\n"
             "set grid\nplot ",
             term.terminal,
             gnuplot_path(term.output),

@@ -279,7 +279,7 @@ bool plot_xy(const std::filesystem::path& png,
       {data},
       [&](const std::filesystem::path& dir) {
         return fmt::format(
-            "set terminal {} size 800,500\nset output {}\nset title '{}'\nset xlabel '{}'\n"
+            "set terminal {} noenhanced size 800,500\nset output {}\nset title '{}'\nset xlabel '{}'\n"
             "set ylabel '{}'\nset grid\n{}plot {} using 1:2 with linespoints notitle\n",
             term.terminal,
             gnuplot_path(term.output),
