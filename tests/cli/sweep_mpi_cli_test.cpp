@@ -18,7 +18,7 @@ namespace fs = std::filesystem;
 class SweepMpiCliTest : public delaylmi::test::CliTest {};
 
 // The rows of a results file sorted by index, without the `seconds` column (the 3rd from last).
-std::vector<std::string> rows_without_seconds(const std::string& text) {
+[[maybe_unused]] std::vector<std::string> rows_without_seconds(const std::string& text) {
   std::vector<std::string> rows;
   std::size_t pos = text.find('\n') + 1;  // after the header
   while (pos < text.size()) {
