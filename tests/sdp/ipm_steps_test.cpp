@@ -242,7 +242,8 @@ TEST(IpmStepLength, TakeStepBacktracksUntilEveryBlockHasACholeskyFactor) {
   // Asked for twice the distance to the boundary: 0.9-fold reductions until inside.
   BlockMatrix W = V;
   double alpha = 2 * boundary;
-  std::vector<Eigen::LLT<MatrixXd>> f(p.blocks.size());
+  // The factors of V, as the iteration keeps them (take_step swaps in those of the new point).
+  std::vector<Eigen::LLT<MatrixXd>> f = factors(p, V);
   ASSERT_TRUE(sdp::detail::take_step(p.blocks, W, dV, alpha, ws, &f));
   EXPECT_LT(alpha, boundary);
   EXPECT_GT(alpha, 0.9 * 0.9 * boundary);  // the first reduction below the boundary
