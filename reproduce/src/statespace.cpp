@@ -142,12 +142,9 @@ void arm_rows(Rows& rows) {
   rows.poles("open-loop poles (Table 1)", pub.complex_at("open_loop_poles"), poles, "g = 9.81", t);
   std::vector<double> zeta, tau;
   for (const auto& p : pub.complex_at("open_loop_poles")) {
-    const Complex want(p.re.value, p.im.value);
-    Complex best = poles.front();
-    for (const auto& c : poles) {
-      if (c.imag() >= 0 && std::abs(c - want) < std::abs(best - want)) best = c;
-    }
-    const ss::PoleInfo info = ss::pole_info(best);
+    const auto best = ss::nearest_upper_pole(poles, Complex(p.re.value, p.im.value));
+    if (!best) break;  // no pole with Im >= 0: the rows below then differ in length
+    const ss::PoleInfo info = ss::pole_info(*best);
     zeta.push_back(info.damping);
     tau.push_back(info.time_constant);
   }

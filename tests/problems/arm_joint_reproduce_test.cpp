@@ -51,13 +51,9 @@ std::vector<Complex> expect_poles(const std::vector<aj::PrintedComplex>& publish
                                   const std::string& what) {
   std::vector<Complex> matched;
   for (std::size_t i = 0; i < published.size(); ++i) {
-    const Complex want(published[i].re.value, published[i].im.value);
-    const Complex* best = nullptr;
-    for (const auto& c : computed) {
-      if (c.imag() < 0) continue;
-      if (best == nullptr || std::abs(c - want) < std::abs(*best - want)) best = &c;
-    }
-    if (best == nullptr) {
+    const auto best =
+        ss::nearest_upper_pole(computed, Complex(published[i].re.value, published[i].im.value));
+    if (!best) {
       ADD_FAILURE() << what << ": no computed pole with Im >= 0";
       return matched;
     }

@@ -79,15 +79,13 @@ std::optional<double> predicted_bound(const std::vector<std::pair<double, double
 }
 
 struct Searcher {
-  const LinearDelaySystem& system;
-  int order;
-  const HierarchyOptions& options;
+  const std::function<HierarchyTest(double)>& test;  // the SDP at one delay
   const SearchSettings& search;
   const std::function<void(const SearchStep&)>& progress;
   HierarchyBound& out;
 
   HierarchyTest run(double h, SearchPhase phase) {
-    HierarchyTest t = test_hierarchy(system, h, order, options);
+    HierarchyTest t = test(h);
     SearchStep s;
     s.sdp = ++out.sdps;
     s.delay = h;
@@ -176,14 +174,14 @@ struct Searcher {
 
 }  // namespace
 
-HierarchyBound hierarchy_max_delay(const LinearDelaySystem& system, int order,
-                                   const HierarchyOptions& options, const SearchSettings& search,
+HierarchyBound max_certified_delay(const std::function<HierarchyTest(double)>& test, int order,
+                                   const SearchSettings& search,
                                    const std::function<void(const SearchStep&)>& progress) {
   search.validate();
   HierarchyBound out;
   out.order = order;
   out.method = search.method;
-  Searcher s{system, order, options, search, progress, out};
+  Searcher s{test, search, progress, out};
   const HierarchyTest start = s.run(search.start_delay, SearchPhase::kStart);
   out.certified_at_start = start.feasible;
   if (!start.feasible) {
@@ -205,6 +203,14 @@ HierarchyBound hierarchy_max_delay(const LinearDelaySystem& system, int order,
   if (out.lower) out.message += "; " + describe(*out.lower, "lower");
   out.message += fmt::format("; {} SDPs", out.sdps);
   return out;
+}
+
+HierarchyBound hierarchy_max_delay(const LinearDelaySystem& system, int order,
+                                   const HierarchyOptions& options, const SearchSettings& search,
+                                   const std::function<void(const SearchStep&)>& progress) {
+  return max_certified_delay(
+      [&](double h) { return test_hierarchy(system, h, order, options); }, order, search,
+      progress);
 }
 
 }  // namespace delaylmi::analysis::delay

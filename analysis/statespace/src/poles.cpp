@@ -221,6 +221,16 @@ PoleInfo pole_info(std::complex<double> p) {
   return info;
 }
 
+std::optional<std::complex<double>> nearest_upper_pole(
+    const std::vector<std::complex<double>>& poles, std::complex<double> target) {
+  std::optional<std::complex<double>> best;
+  for (const auto& p : poles) {
+    if (p.imag() < 0) continue;
+    if (!best || std::abs(p - target) < std::abs(*best - target)) best = p;
+  }
+  return best;
+}
+
 std::vector<PoleInfo> damp(const Eigen::MatrixXd& A) {
   std::vector<PoleInfo> out;
   for (const auto& p : eigenvalues(A)) out.push_back(pole_info(p));

@@ -133,6 +133,13 @@ struct HierarchyBound {
   std::string message;
 };
 
+/// The largest delay (and, with lower_end, the smallest) at which `test` certifies, by
+/// SearchSettings::method; `order` is only recorded in the result. Each call of `test` solves
+/// one SDP at the delay it is given.
+[[nodiscard]] HierarchyBound max_certified_delay(
+    const std::function<HierarchyTest(double)>& test, int order, const SearchSettings& search,
+    const std::function<void(const SearchStep&)>& progress = {});
+
 /// The largest delay (and, with lower_end, the smallest) at which the order-N LMI is
 /// certified, by SearchSettings::method. Each SDP certifies its own delay; calling the bracket a
 /// delay interval assumes, as the published searches do, that the certified set is an interval.

@@ -11,6 +11,7 @@
 /// (LAPACK Users' Guide §4.8).
 
 #include <complex>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -56,5 +57,10 @@ std::vector<PoleInfo> damp(const Eigen::MatrixXd& A);
 
 /// ζ, ωn, τ of a single pole.
 PoleInfo pole_info(std::complex<double> p);
+
+/// The pole of `poles` with Im ≥ 0 nearest to `target` (a printed pole is given with Im ≥ 0;
+/// its conjugate is the other one); std::nullopt when no pole has Im ≥ 0.
+std::optional<std::complex<double>> nearest_upper_pole(
+    const std::vector<std::complex<double>>& poles, std::complex<double> target);
 
 }  // namespace delaylmi::analysis::statespace
