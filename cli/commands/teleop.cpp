@@ -152,11 +152,13 @@ void print_data(const Loaded& l) {
              lmi::to_string(l.options.solve.backend));
 }
 
-int run_max_delay(const Common& c, double tolerance, nlohmann::json& out) {
+int run_max_delay(const Common& c, double tolerance, dl::SearchMethod method,
+                  nlohmann::json& out) {
   const Loaded l = load(c);
   if (!c.quiet) print_data(l);
   dl::BisectionSettings b;
   b.tolerance = tolerance;
+  b.method = method;
   if (!c.quiet)
     fmt::print("{:>4} {:>7} {:>10} {:>12} {:>9} {:>7}\n",
                "step",
@@ -240,6 +242,7 @@ int run_max_delay(const Common& c, double tolerance, nlohmann::json& out) {
   j["lmi9_soundness_note"] = kLmi9Gap;
   j["iterations"] = r.steps.size();
   j["tolerance"] = tolerance;
+  j["search"] = dl::to_string(method);
   j["solve_seconds"] = r.solve_seconds;
   j["solver"] = lmi::to_string(l.options.solve.backend);
   j["scalar_variables"] = r.at_bound.scalar_variables;
@@ -484,10 +487,17 @@ void register_teleop(CLI::App& app) {
   auto mc = std::make_shared<Common>();
   auto tol = std::make_shared<double>(1e-4);
   add_common(md, *mc);
-  md->add_option("--tol", *tol, "bisection tolerance on the delay [s]")->check(CLI::PositiveNumber);
-  md->callback([mc, tol] {
+  md->add_option("--tol", *tol, "search tolerance on the delay [s]")->check(CLI::PositiveNumber);
+  auto search = std::make_shared<std::string>("bisection");
+  md->add_option("--search", *search, "how the bracket is narrowed: bisection (default) or power-law")
+      ->check(CLI::IsMember({"bisection", "power-law"}));
+  md->callback([mc, tol, search] {
     run_command("teleop max-delay", mc->json,
-                [&](nlohmann::json& out) { return run_max_delay(*mc, *tol, out); });
+                [&](nlohmann::json& out) {
+                  const auto method = *search == "power-law" ? dl::SearchMethod::kPowerLaw
+                                                             : dl::SearchMethod::kBisection;
+                  return run_max_delay(*mc, *tol, method, out);
+                });
   });
 
   auto* doa =

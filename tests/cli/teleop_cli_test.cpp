@@ -45,6 +45,26 @@ TEST_F(TeleopCliTest, MaxDelayJsonHasTheDocumentedKeys) {
   EXPECT_GT(j["margin_at_bound"].get<double>(), 0.0);
 }
 
+TEST_F(TeleopCliTest, BothSearchesBracketTheSameBound) {
+  double bound[2] = {0, 0};
+  const char* methods[2] = {"bisection", "power-law"};
+  for (int i = 0; i < 2; ++i) {
+    const fs::path json = dir_ / (std::string(methods[i]) + ".json");
+    ASSERT_EQ(run(std::string("teleop max-delay --tol 0.01 --quiet --search ") + methods[i] +
+                  " --json '" + json.string() + "'"),
+              0)
+        << read(dir_ / "stderr");
+    const nlohmann::json j = nlohmann::json::parse(read(json));
+    EXPECT_EQ(j["search"], methods[i]);
+    EXPECT_TRUE(j["proved"].get<bool>());
+    EXPECT_LE(j["infeasible_above"].get<double>() - j["max_delay"].get<double>(), 0.01);
+    bound[i] = j["max_delay"].get<double>();
+  }
+  // Both brackets hold the same bound, so their lower ends are within one tolerance.
+  EXPECT_NEAR(bound[0], bound[1], 0.01);
+  EXPECT_EQ(run("teleop max-delay --search secant --quiet"), 2);  // CLI11's usage error code
+}
+
 TEST_F(TeleopCliTest, PaperModeIsLabelledAnArtifact) {
   const fs::path json = dir_ / "pm.json";
   ASSERT_EQ(run("teleop max-delay --paper-mode --lemma classical --tol 0.01 --json '" +

@@ -13,6 +13,8 @@
 
 #include <analysis/delay/bessel_legendre_hierarchy.hpp>
 
+#include "bound_model.hpp"
+
 namespace delaylmi::analysis::delay {
 
 std::string to_string(SearchMethod m) {
@@ -42,41 +44,6 @@ void SearchSettings::validate() const {
 }
 
 namespace {
-
-// The bound H predicted from the last certified delays h_i (moving towards the failed delay b)
-// and margins t_i > 0 by the model t = c·|H − h|^p: with three points, H makes the two slopes
-// p_12, p_23 of log t against log|H − h| equal (found by bisection between h_3 and b), and the
-// prediction is the midpoint of that H and the chord's zero; with two points (or no such H before
-// b), the chord's zero (p = 1). nullopt when the margins do not decrease.
-std::optional<double> predicted_bound(const std::vector<std::pair<double, double>>& history,
-                                      double b) {
-  const std::size_t k = history.size();
-  if (k < 2) return std::nullopt;
-  const double u = b > history.back().first ? 1.0 : -1.0;  // direction of the search
-  const auto [h2, t2] = history[k - 2];
-  const auto [h3, t3] = history[k - 1];
-  if (!(t2 > t3) || !(t3 > 0)) return std::nullopt;
-  const double chord = h3 + t3 * (h3 - h2) / (t2 - t3);
-  if (k < 3) return chord;
-  const auto [h1, t1] = history[k - 3];
-  if (!(t1 > t2)) return chord;
-  const auto g = [&](double H) {
-    const double p12 = std::log(t1 / t2) / std::log((u * (H - h1)) / (u * (H - h2)));
-    const double p23 = std::log(t2 / t3) / std::log((u * (H - h2)) / (u * (H - h3)));
-    return p12 - p23;
-  };
-  // g > 0 just past h3 (p_23 → 0); a root exists before b when g(b) < 0. Otherwise the data
-  // fit no power law before b: the chord (which falls short of a convex margin's zero).
-  if (!(g(b) < 0)) return chord;
-  double lo = h3, hi = b;
-  for (int it = 0; it < 100 && std::abs(hi - lo) > 1e-14 * std::abs(hi); ++it) {
-    const double mid = 0.5 * (lo + hi);
-    (g(mid) > 0 ? lo : hi) = mid;
-  }
-  // The chord falls short of the bound and the fitted law tends to overshoot it (p grows near
-  // the bound on the benchmarks): their midpoint.
-  return 0.5 * (chord + 0.5 * (lo + hi));
-}
 
 struct Searcher {
   const std::function<HierarchyTest(double)>& test;  // the SDP at one delay
@@ -112,18 +79,15 @@ struct Searcher {
     e.certified = start.delay;
     e.at_certified = start;
     const double limit = up ? search.max_delay : search.min_delay;
-    double a = start.delay;
-    double b = 0;
-    std::vector<std::pair<double, double>> history{{a, value(start)}};  // certified (h, t*)
-    bool model_failed = false;
+    Bracket bracket(search.method, start.delay, value(start));
     int budget = search.max_sdps;
     for (;;) {
       if (budget-- <= 0) return e;
+      const double a = bracket.certified();
       const double x = up ? std::min(2 * a, limit) : std::max(a / 2, limit);
       HierarchyTest t = run(x, SearchPhase::kExpand);
       if (t.feasible) {
-        a = x;
-        history.emplace_back(x, value(t));
+        bracket.certify(x, value(t));
         e.certified = x;
         e.at_certified = std::move(t);
         if (x == limit) {
@@ -132,40 +96,29 @@ struct Searcher {
         }
         continue;
       }
-      b = x;
+      bracket.fail(x, t.verified_margin);
       e.failed = x;
       break;
     }
     // The margin t*(h) of a certified delay decreases to 0 at the bound like c·d^p, d the
     // distance to it (p ≈ 1.5 on the benchmarks, so a chord falls short and creeps). The last
-    // three certified delays fix (c, p, bound). On the failed side t* is 0, not negative,
-    // whenever a singular non-strict solution exists (a stable subsystem certified alone gives
-    // one, as in the first benchmark), so only certified delays enter the model.
-    while (std::abs(b - a) > search.tolerance * a) {
+    // three certified delays fix (c, p, bound). On the failed side t* is often 0, not negative
+    // (a singular non-strict solution exists whenever a stable subsystem is certified alone, as
+    // in the first benchmark); where it is negative, regula falsi on both ends (bound_model.hpp).
+    bracket.start_refining();
+    while (std::abs(bracket.failed() - bracket.certified()) >
+           search.tolerance * bracket.certified()) {
       if (budget-- <= 0) return e;
-      const double delta = 0.45 * search.tolerance * a;
-      double x = 0.5 * (a + b);
-      const double lo = std::min(a, b) + delta, hi = std::max(a, b) - delta;
-      if (search.method == SearchMethod::kPowerLaw && lo < hi && !model_failed) {
-        if (const std::optional<double> r = predicted_bound(history, b)) {
-          // One half-tolerance past the prediction: an accurate one then closes the bracket
-          // with one SDP on each side.
-          x = std::clamp(*r + (b > a ? delta : -delta), lo, hi);
-        }
-      }
-      const double width = std::abs(b - a);
+      const double x = bracket.next(0.45 * search.tolerance * bracket.certified());
       HierarchyTest t = run(x, SearchPhase::kRefine);
       if (t.feasible) {
-        a = x;
-        history.emplace_back(x, value(t));
+        bracket.certify(x, value(t));
         e.certified = x;
         e.at_certified = std::move(t);
       } else {
-        b = x;
+        bracket.fail(x, t.verified_margin);
         e.failed = x;
       }
-      // A step that did not halve the bracket: the model is poor here; bisect once.
-      model_failed = std::abs(b - a) > 0.5 * width;
     }
     e.converged = true;
     return e;

@@ -5,6 +5,8 @@
 #include <limits>
 #include <optional>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -12,6 +14,8 @@
 #include <lmi/expression.hpp>
 #include <lmi/problem.hpp>
 #include <sdp/definiteness.hpp>
+
+#include "bound_model.hpp"
 
 namespace delaylmi::analysis::delay {
 
@@ -429,11 +433,13 @@ MaxDelayResult max_delay(const TeleoperationLmiData& data,
   double lo = b.start_delay;
   double hi = 2 * lo;
   DelayTest hi_t;
+  Bracket bracket(b.method, lo, lo_t.verified_margin.value_or(0.0));
   for (;;) {
     hi_t = run(hi, "expand");
     if (!hi_t.feasible) break;
     lo = hi;
     lo_t = hi_t;
+    bracket.certify(lo, lo_t.verified_margin.value_or(0.0));
     if (hi >= b.max_delay || step >= b.max_steps) {
       out.max_delay = lo;
       out.at_bound = lo_t;
@@ -442,15 +448,20 @@ MaxDelayResult max_delay(const TeleoperationLmiData& data,
     }
     hi = std::min(2 * hi, b.max_delay);
   }
+  bracket.fail(hi, hi_t.verified_margin);
+  bracket.start_refining();
+  const char* phase = b.method == SearchMethod::kBisection ? "bisect" : "refine";
   while (hi - lo > b.tolerance && step < b.max_steps) {
-    const double mid = 0.5 * (lo + hi);
-    DelayTest mt = run(mid, "bisect");
+    const double x = bracket.next(0.45 * b.tolerance);
+    DelayTest mt = run(x, phase);
     if (mt.feasible) {
-      lo = mid;
+      lo = x;
       lo_t = std::move(mt);
+      bracket.certify(lo, lo_t.verified_margin.value_or(0.0));
     } else {
-      hi = mid;
+      hi = x;
       hi_t = std::move(mt);
+      bracket.fail(hi, hi_t.verified_margin);
     }
   }
   out.found = hi - lo <= b.tolerance;

@@ -26,6 +26,7 @@
 #include <lmi/solve.hpp>
 
 #include "analysis/delay/linear_delay_system.hpp"
+#include "analysis/delay/search_method.hpp"
 #include "analysis/delay/teleoperation_lk.hpp"  // Evidence
 
 namespace delaylmi::analysis::delay {
@@ -68,17 +69,6 @@ struct HierarchyTest {
 [[nodiscard]] HierarchyTest test_hierarchy(const LinearDelaySystem& system, double delay,
                                            int order, const HierarchyOptions& options = {});
 
-enum class SearchMethod {
-  /// A safeguarded root finder on the verified margins t*(h) of the certified delays: the
-  /// midpoint of the chord's zero (last two) and of the bound of the law t = c·|bound − h|^p
-  /// fitted through the last three, one half-tolerance past it and kept inside the bracket;
-  /// bisection without a model or after a step that did not halve the bracket. (Regula falsi is
-  /// not usable: on the failed side t* is 0, not negative, whenever a singular non-strict
-  /// solution exists, e.g. from a stable subsystem — the first benchmark has one.)
-  kPowerLaw,
-  kBisection,  // the midpoint of the bracket
-};
-[[nodiscard]] std::string to_string(SearchMethod m);  // "power-law", "bisection"
 
 enum class SearchPhase { kStart, kExpand, kRefine };
 [[nodiscard]] std::string to_string(SearchPhase p);  // "start", "expand", "refine"

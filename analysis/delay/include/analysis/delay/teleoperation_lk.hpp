@@ -26,6 +26,8 @@
 
 #include <lmi/solve.hpp>
 
+#include "analysis/delay/search_method.hpp"
+
 namespace delaylmi::analysis::delay {
 
 using Index = Eigen::Index;
@@ -134,6 +136,8 @@ struct BisectionSettings {
   double tolerance = 1e-4;    // on the reported delay [s]
   double max_delay = 1000;    // give up doubling here ("feasible up to the cap")
   int max_steps = 200;
+  /// How the bracket is narrowed once found (search_method.hpp).
+  SearchMethod method = SearchMethod::kBisection;
 };
 
 struct BisectionStep {
@@ -144,7 +148,7 @@ struct BisectionStep {
   bool feasible = false;  // the deciding verdict
   bool proved = false;
   double seconds = 0;
-  std::string phase;  // "start", "expand", "bisect"
+  std::string phase;  // "start", "expand", "bisect" (or "refine" with the power-law method)
 };
 
 struct MaxDelayResult {
