@@ -14,3 +14,6 @@ endif()
 # The double-double kernels rely on exactly rounded, uncontracted products and sums (no
 # a·b + c turned into one fma by the compiler): the same numbers with and without FMA.
 set_source_files_properties(src/extended_newton.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# The rigorous bounds' Dot2 sums rely on error-free transformations: no contraction either.
+set_source_files_properties(src/rigorous_kernels.cpp src/rigorous_bounds.cpp
+  PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

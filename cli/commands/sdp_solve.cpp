@@ -9,6 +9,7 @@
 
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
+#include <sdp/rigorous_bounds.hpp>
 #include <sdp/sdpa_io.hpp>
 #include <sdp/solver.hpp>
 
@@ -32,6 +33,7 @@ struct SolveOptions {
   int threads = 1;
   double extended_max_work = sdp::Settings{}.extended_max_work;
   bool quiet = false;
+  bool verify = false;
 };
 
 /// "8G", "500M", "1e10": bytes (suffixes K, M, G, T are powers of 1000, an optional B
@@ -80,6 +82,31 @@ CLI::Validator number_in(double lo, double hi, bool lo_open, const std::string& 
                            hint);
       },
       fmt::format("NUMBER in {}{:g}, {:g}]", lo_open ? "(" : "[", lo, hi));
+}
+
+/// A rigorous bound for JSON: null when infinite.
+nlohmann::json bound_json(double v) { return std::isfinite(v) ? nlohmann::json(v) : nullptr; }
+
+/// The --verify block: the bounds (file convention) with how each was obtained or why it is
+/// infinite, and the proof of an infeasibility certificate.
+void print_bounds(const sdp::RigorousBounds& b, double solve_seconds) {
+  if (b.infeasibility != sdp::InfeasibilityProof::kNotClaimed) {
+    fmt::print("verify: infeasibility certificate {}: {}\n", sdp::to_string(b.infeasibility),
+               b.infeasibility_reason);
+  } else {
+    fmt::print("verify: rigorous bounds on the SDPA-D optimal value max <F0,Y> "
+               "(= min c'x when there is no duality gap)\n");
+    fmt::print("  lower {:.15e}  ({}: {})\n", b.lower, sdp::to_string(b.lower_status),
+               b.lower_reason);
+    fmt::print("  upper {:.15e}  ({}: {})\n", b.upper, sdp::to_string(b.upper_status),
+               b.upper_reason);
+    if (std::isfinite(b.lower) && std::isfinite(b.upper)) {
+      fmt::print("  upper - lower = {:.3e}, relative {:.3e}\n", b.upper - b.lower,
+                 (b.upper - b.lower) / std::max(1.0, std::max(std::abs(b.lower), std::abs(b.upper))));
+    }
+  }
+  fmt::print("  verify time {:.3f} s ({:.2f} x the solve)\n", b.verify_seconds,
+             solve_seconds > 0 ? b.verify_seconds / solve_seconds : 0.0);
 }
 
 int run_solve(const SolveOptions& o, nlohmann::json& out) {
@@ -162,6 +189,11 @@ int run_solve(const SolveOptions& o, nlohmann::json& out) {
                  result.info.extended_work, settings.extended_max_work);
     }
   }
+  std::optional<sdp::RigorousBounds> bounds;
+  if (o.verify && !refused) {
+    bounds = sdp::to_sdpa_convention(sdp::verify_bounds(problem, result));
+    if (!o.quiet) print_bounds(*bounds, result.info.solve_seconds);
+  }
   if (!o.json.empty()) {
     const auto& d = result.info.dimacs;
     nlohmann::json j = {
@@ -192,6 +224,17 @@ int run_solve(const SolveOptions& o, nlohmann::json& out) {
         {"convention", "SDPA: primal = min c'x s.t. sum x_i F_i - F_0 >= 0"},
     };
     if (result.certificate) j["certificate_violation"] = result.certificate->violation;
+    if (bounds) {
+      j["rigorous_lower"] = bound_json(bounds->lower);
+      j["rigorous_upper"] = bound_json(bounds->upper);
+      j["rigorous_lower_status"] = sdp::to_string(bounds->lower_status);
+      j["rigorous_upper_status"] = sdp::to_string(bounds->upper_status);
+      j["rigorous_lower_reason"] = bounds->lower_reason;
+      j["rigorous_upper_reason"] = bounds->upper_reason;
+      j["infeasibility_proof"] = sdp::to_string(bounds->infeasibility);
+      j["infeasibility_proof_reason"] = bounds->infeasibility_reason;
+      j["verify_seconds"] = bounds->verify_seconds;
+    }
     out = std::move(j);
   }
   switch (result.status) {
@@ -250,6 +293,9 @@ void register_sdp(CLI::App& app) {
       ->check(number_in(0, std::numeric_limits<double>::infinity(), false,
                         "an operation count; 0 disables the end game"))
       ->capture_default_str();
+  solve->add_flag("--verify", o->verify,
+                  "Rigorous lower and upper bounds of the optimal value from the solution, or "
+                  "the proof of an infeasibility certificate (docs/sdp-solver.md section 8)");
   solve->add_flag("--quiet", o->quiet,
                   "No iteration log and no summary: nothing but errors (and --json -)");
   // Out of memory is the input's size against this machine: exit 2, as Status::kOutOfMemory.

@@ -228,4 +228,15 @@ SdpaReport to_sdpa_convention(const Result& result) {
   return r;
 }
 
+RigorousBounds to_sdpa_convention(const RigorousBounds& bounds) {
+  RigorousBounds out = bounds;
+  out.lower = -bounds.upper;
+  out.upper = -bounds.lower;
+  out.lower_status = bounds.upper_status;
+  out.upper_status = bounds.lower_status;
+  out.lower_reason = bounds.upper_reason;
+  out.upper_reason = bounds.lower_reason;
+  return out;
+}
+
 }  // namespace delaylmi::sdp

@@ -18,6 +18,7 @@
 
 #include <sdp/problem.hpp>
 #include <sdp/result.hpp>
+#include <sdp/rigorous_bounds.hpp>
 
 namespace delaylmi::sdp {
 
@@ -46,6 +47,11 @@ struct SdpaReport {
   std::string message;             // Info::message with primal and dual named as SDPA does
 };
 [[nodiscard]] SdpaReport to_sdpa_convention(const Result& result);
+
+/// Rigorous bounds restated for the file: they bound the SDPA-D optimal value
+/// max <F_0,Y> = −p*, so lower = −(internal upper) and upper = −(internal lower), each with
+/// its status and reason (which name the LMI and equality forms, the same in both conventions).
+[[nodiscard]] RigorousBounds to_sdpa_convention(const RigorousBounds& bounds);
 
 /// A message of the solver restated in SDPA's naming: the words primal and dual (any case,
 /// as whole words or word prefixes such as "primal_infeasible") and the labels (P) and (D)
