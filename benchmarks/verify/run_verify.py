@@ -18,8 +18,8 @@ import sys
 import tempfile
 
 
-def fmt(v):
-    return "inf" if v is None else f"{v:.9g}"
+def fmt(v, infinite):
+    return infinite if v is None else f"{v:.9g}"
 
 
 def main():
@@ -67,7 +67,7 @@ def main():
             note = f"rel. width {rel:.1e}"
         solve, verify = j["solve_seconds"], j.get("verify_seconds", math.nan)
         ratio = verify / solve if solve > 0 else math.nan
-        print(f"| {name} | {j['status']} | {fmt(lo)} | {fmt(hi)} | {'yes' if both else 'no'} | "
+        print(f"| {name} | {j['status']} | {fmt(lo, '-inf')} | {fmt(hi, 'inf')} | {'yes' if both else 'no'} | "
               f"{row['optimal_obj'] or row['infeasible']} | {note} | {solve:.2f} | "
               f"{verify:.2f} | {ratio:.2f} |")
         sys.stdout.flush()

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <Eigen/SparseCore>
 #include <fmt/core.h>
 
@@ -349,20 +350,47 @@ Side equality_side(const Problem& p, const BlockMatrix& X, const VectorXd& rhs, 
     const BlockMatrix dX = apply_At(p, mu);
     for (std::size_t j = 0; j < Xh.blocks.size(); ++j) Xh.blocks[j] += dX.blocks[j];
   }
-  // X̂ + t·D with D = I − A*(G̃⁻¹A(I)) (≈ the projection of I on the null space of A: the
-  // residual barely changes) moves a boundary X̂ into the cone where D ⪰ 0 there; t = 0 first.
-  BlockMatrix D = delaylmi::sdp::zeros(p.blocks);
-  for (std::size_t j = 0; j < D.blocks.size(); ++j) {
-    MatrixXd& B = D.blocks[j];
-    if (p.blocks[j].kind == BlockKind::kDiagonal) B.setOnes(); else B.setIdentity();
-  }
-  {
+  // X̂ + t·P(D), P(D) = D − A*(G̃⁻¹A(D)) (≈ the projection on the null space of A: the residual
+  // barely changes), moves a boundary X̂ into the cone where P(D) is positive on the near-null
+  // space of X̂: D the projector onto that space (eigenvalues below 1e-7·max(1, λmax)), then
+  // D = I. t = 0 first.
+  auto project = [&](BlockMatrix D) {
     const BlockMatrix dD = apply_At(p, llt.solve(apply_A(p, D)));
     for (std::size_t j = 0; j < D.blocks.size(); ++j) D.blocks[j] -= dD.blocks[j];
-  }
+    return D;
+  };
+  auto near_null = [&]() {
+    BlockMatrix D = delaylmi::sdp::zeros(p.blocks);
+    for (std::size_t j = 0; j < D.blocks.size(); ++j) {
+      const MatrixXd& B = Xh.blocks[j];
+      if (p.blocks[j].kind == BlockKind::kDiagonal) {
+        const double cut = 1e-7 * std::max(1.0, B.maxCoeff());
+        for (Index r = 0; r < B.rows(); ++r) D.blocks[j](r, 0) = B(r, 0) < cut ? 1.0 : 0.0;
+        continue;
+      }
+      const Eigen::SelfAdjointEigenSolver<MatrixXd> eig(B);
+      if (eig.info() != Eigen::Success) continue;
+      const double cut = 1e-7 * std::max(1.0, eig.eigenvalues().maxCoeff());
+      for (Index k = 0; k < B.rows(); ++k) {
+        if (eig.eigenvalues()[k] < cut)
+          D.blocks[j] += eig.eigenvectors().col(k) * eig.eigenvectors().col(k).transpose();
+      }
+    }
+    return D;
+  };
+  auto identity = [&]() {
+    BlockMatrix D = delaylmi::sdp::zeros(p.blocks);
+    for (std::size_t j = 0; j < D.blocks.size(); ++j) {
+      MatrixXd& B = D.blocks[j];
+      if (p.blocks[j].kind == BlockKind::kDiagonal) B.setOnes(); else B.setIdentity();
+    }
+    return D;
+  };
+  BlockMatrix D = delaylmi::sdp::zeros(p.blocks);
   double t = 0;
   double first_estimate = kInf;
-  for (int attempt = 0; attempt < 4; ++attempt) {
+  double first_rho = 0;
+  for (int attempt = 0; attempt < 7; ++attempt) {
     BlockMatrix Xt = Xh;
     for (std::size_t j = 0; j < Xt.blocks.size(); ++j) {
       MatrixXd& B = Xt.blocks[j];
@@ -411,7 +439,7 @@ Side equality_side(const Problem& p, const BlockMatrix& X, const VectorXd& rhs, 
       s.reason = fmt::format(
           "<C, X̂> + ‖C‖_F·ρ: X̂ within ρ = {:.3g} of an exactly feasible X ⪰ 0, λmin(A A*) ≥ "
           "{:.3g}{}",
-          rho, sigma, t > 0 ? fmt::format(", X̂ moved by {:.3g}·(I − A*G⁻¹A(I))", t) : "");
+          rho, sigma, t > 0 ? fmt::format(", X̂ moved by {:.3g}·P(D) into the cone", t) : "");
       return s;
     }
     if (attempt == 0) {
@@ -421,11 +449,14 @@ Side equality_side(const Problem& p, const BlockMatrix& X, const VectorXd& rhs, 
           "{:.3g}, the distance to an exactly feasible X",
           worst_block + 1, worst, rho);
     }
+    if (attempt == 0) first_rho = rho;
     if (!std::isfinite(first_estimate)) break;
-    t = (std::max(0.0, -first_estimate) + rho + 1e-14) * std::pow(100.0, attempt + 1);
+    if (attempt == 0) D = project(near_null());
+    if (attempt == 3) D = project(identity());
+    t = (std::max(0.0, -first_estimate) + first_rho + 1e-14) * std::pow(100.0, attempt % 3 + 1);
   }
   s.status = BoundStatus::kNoInteriorEqualityForm;
-  s.reason += ", nor after moving X̂ along I − A*G⁻¹A(I)";
+  s.reason += ", nor after moving X̂ along the projections of its near-null space and of I";
   return s;
 }
 
