@@ -16,6 +16,7 @@
 
 #include <sdp/definiteness.hpp>
 
+#include "rigorous_data.hpp"
 #include "rigorous_kernels.hpp"
 
 namespace delaylmi::sdp {
@@ -34,54 +35,10 @@ struct Side {
   double value = 0;
   BoundStatus status = BoundStatus::kFinite;
   std::string reason;
+  double shortfall = 0;  // kNoInteriorLmiForm: how far λmin of the failed block is from proved
 };
 
-// ---- Step 1: a-priori bounds t̄_j ≥ tr(X_j) for every feasible X, from the data. -------------
-// A constraint whose matrix is diagonal with entries of one sign s fixes Σ_p a_p X_pp = b
-// with all s·a_p ≥ 0 and X_pp ≥ 0, so X_pp ≤ s·b / (s·a_p), and tr(X_j) ≤ s·b / min_p s·a_p
-// when it covers every diagonal entry of block j (a trace constraint, or diag(X) fixed).
-std::vector<double> trace_bounds(const Problem& p) {
-  const std::size_t nb = p.blocks.size();
-  std::vector<std::vector<double>> entry(nb);
-  std::vector<double> whole(nb, kInf);
-  for (std::size_t j = 0; j < nb; ++j)
-    entry[j].assign(static_cast<std::size_t>(p.blocks[j].size), kInf);
-  for (Index i = 0; i < p.num_constraints(); ++i) {
-    const SparseSymMatrix& A = p.A[static_cast<std::size_t>(i)];
-    bool diagonal = true;
-    bool nonneg = true;
-    bool nonpos = true;
-    for (const auto& part : A.parts) {
-      for (std::size_t e = 0; e < part.value.size(); ++e) {
-        diagonal = diagonal && part.row[e] == part.col[e];
-        nonneg = nonneg && part.value[e] >= 0;
-        nonpos = nonpos && part.value[e] <= 0;
-      }
-    }
-    if (!diagonal || !(nonneg || nonpos) || A.parts.empty()) continue;
-    const double s = nonneg ? 1.0 : -1.0;
-    const double rhs = std::max(0.0, s * p.b[i]);  // rhs < 0: infeasible, any bound holds
-    for (const auto& part : A.parts) {
-      const auto j = static_cast<std::size_t>(part.block);
-      double smallest = kInf;
-      for (std::size_t e = 0; e < part.value.size(); ++e) {
-        const double a = s * part.value[e];
-        auto& u = entry[j][static_cast<std::size_t>(part.row[e])];
-        u = std::min(u, up(rhs / a));
-        smallest = std::min(smallest, a);
-      }
-      if (static_cast<Index>(part.value.size()) == p.blocks[j].size)
-        whole[j] = std::min(whole[j], up(rhs / smallest));
-    }
-  }
-  std::vector<double> t(nb);
-  for (std::size_t j = 0; j < nb; ++j) {
-    double sum = 0;
-    for (const double u : entry[j]) sum = up(sum + u);
-    t[j] = std::min(whole[j], sum);
-  }
-  return t;
-}
+// ---- Step 1: a-priori bounds t̄_j ≥ tr(X_j): rigorous::trace_bounds (rigorous_data.cpp). ---
 
 // ---- Step 2: the LMI form. Z̃ = C − A*(ỹ) per block, with ‖Z − Z̃‖_F bounded. ------------------
 struct FormedBlock {
@@ -158,46 +115,6 @@ rigorous::EigenBound slack_eigen_bound(const FormedBlock& f) {
   return rigorous::best_lower_bound(f.value, error);
 }
 
-// Blocks up to this order whose floating-point proof fails are decided exactly (a singular
-// PSD slack, such as a Farkas ray's, has λmin = 0 exactly).
-constexpr Index kExactMaxOrder = 40;
-
-// λmin(Z_j) ≥ 0 decided in rational arithmetic (definiteness.hpp) for entry `only` of a
-// diagonal block (−1: the whole symmetric block).
-bool exactly_psd(const Problem& p, const SparseSymMatrix* C, const VectorXd& y, std::size_t j,
-                 Index only) {
-  const bool diagonal = p.blocks[j].kind == BlockKind::kDiagonal;
-  const Index n = diagonal ? 1 : p.blocks[j].size;
-  MatrixXd constant = MatrixXd::Zero(n, n);
-  std::vector<Eigen::Triplet<double>> t;
-  auto place = [&](Index r, Index c, auto&& put) {
-    if (diagonal) {
-      if (r == only) put(0);
-      return;
-    }
-    put(r + c * n);
-    if (r != c) put(c + r * n);
-  };
-  if (C != nullptr) {
-    for (const auto& part : C->parts) {
-      if (static_cast<std::size_t>(part.block) != j) continue;
-      for (std::size_t e = 0; e < part.value.size(); ++e)
-        place(part.row[e], part.col[e], [&](Index at) { constant.data()[at] = part.value[e]; });
-    }
-  }
-  for (Index i = 0; i < p.num_constraints(); ++i) {
-    for (const auto& part : p.A[static_cast<std::size_t>(i)].parts) {
-      if (static_cast<std::size_t>(part.block) != j) continue;
-      for (std::size_t e = 0; e < part.value.size(); ++e)
-        place(part.row[e], part.col[e], [&](Index at) { t.emplace_back(at, i, part.value[e]); });
-    }
-  }
-  Eigen::SparseMatrix<double> coefficients(n * n, p.num_constraints());
-  coefficients.setFromTriplets(t.begin(), t.end());
-  return prove_eigenvalue_bound(constant, coefficients, -y, 0.0, false).verdict ==
-         Verdict::kProved;
-}
-
 // lower ≤ inf{<C,X> : A(X) = b, X ⪰ 0} (C = 0 when `C` is null): bᵀỹ + Σ_j min(0, λ_j)·t̄_j.
 Side lmi_side(const Problem& p, const SparseSymMatrix* C, const VectorXd& y,
               const std::vector<double>& trace) {
@@ -213,7 +130,7 @@ Side lmi_side(const Problem& p, const SparseSymMatrix* C, const VectorXd& y,
   for (std::size_t j = 0; j < z.size(); ++j) {
     rigorous::EigenBound b = slack_eigen_bound(z[j]);
     if (!(b.bound >= 0) && p.blocks[j].kind == BlockKind::kSymmetric &&
-        p.blocks[j].size <= kExactMaxOrder && exactly_psd(p, C, y, j, -1)) {
+        p.blocks[j].size <= rigorous::kExactMaxOrder && rigorous::exactly_psd(p, C, y, j, -1)) {
       b.proved = true;
       b.bound = 0;
     }
@@ -221,7 +138,7 @@ Side lmi_side(const Problem& p, const SparseSymMatrix* C, const VectorXd& y,
       bool all = true;  // the entries not proved ≥ 0 in floating point, one by one
       for (Index r = 0; r < z[j].value.rows() && all; ++r) {
         if (!(down(z[j].value(r, 0) - z[j].radius(r, 0)) >= 0) && z[j].value(r, 0) >= 0)
-          all = exactly_psd(p, C, y, j, r);
+          all = rigorous::exactly_psd(p, C, y, j, r);
         else
           all = z[j].value(r, 0) >= 0;
       }
@@ -236,6 +153,7 @@ Side lmi_side(const Problem& p, const SparseSymMatrix* C, const VectorXd& y,
           "≥ 0, and the data give no a-priori bound on tr(X) of that block",
           j + 1, b.estimate, b.proved ? fmt::format(" (proved ≥ {:.3g})", b.bound) : "");
       s.value = -kInf;
+      s.shortfall = std::max(std::abs(b.estimate), b.proved ? std::abs(b.bound) : 0.0);
       return s;
     }
     correction = down(correction + down(b.bound * trace[j]));
@@ -253,6 +171,35 @@ Side lmi_side(const Problem& p, const SparseSymMatrix* C, const VectorXd& y,
                  : fmt::format("bᵀỹ − {:.3g}: λmin(C − Σ ỹ_i A_i) ≥ {:.3g} proved, times the "
                                "a-priori trace bounds of X from the data",
                                -correction, worst);
+  return s;
+}
+
+BlockMatrix identity_blocks(const Problem& p) {
+  BlockMatrix D = delaylmi::sdp::zeros(p.blocks);
+  for (std::size_t j = 0; j < D.blocks.size(); ++j) {
+    MatrixXd& B = D.blocks[j];
+    if (p.blocks[j].kind == BlockKind::kDiagonal) B.setOnes(); else B.setIdentity();
+  }
+  return D;
+}
+
+// ỹ moved to ỹ − t·d, d = G̃⁻¹A(I): Z grows by t·A*(d), the part of t·I that the constraints
+// span, which lifts a boundary Z̃ into the cone where A*(d) is positive there (bᵀỹ drops by
+// t·bᵀd). Tried with t = 100^k·shortfall, k = 1, 2, 3, when ỹ itself gives no bound.
+Side lmi_side_moved(const Problem& p, const VectorXd& y, const std::vector<double>& trace,
+                    const VectorXd& d) {
+  Side s = lmi_side(p, &p.C, y, trace);
+  if (s.status != BoundStatus::kNoInteriorLmiForm || d.size() != y.size() || !d.allFinite())
+    return s;
+  for (int k = 1; k <= 3; ++k) {
+    const double t = std::max(s.shortfall, 1e-300) * std::pow(100.0, k);
+    Side moved = lmi_side(p, &p.C, y - t * d, trace);
+    if (moved.status == BoundStatus::kFinite) {
+      moved.reason += fmt::format(", at ỹ − {:.3g}·G⁻¹A(I)", t);
+      return moved;
+    }
+  }
+  s.reason += ", nor after moving ỹ along G⁻¹A(I)";
   return s;
 }
 
@@ -378,14 +325,6 @@ Side equality_side(const Problem& p, const BlockMatrix& X, const VectorXd& rhs, 
     }
     return D;
   };
-  auto identity = [&]() {
-    BlockMatrix D = delaylmi::sdp::zeros(p.blocks);
-    for (std::size_t j = 0; j < D.blocks.size(); ++j) {
-      MatrixXd& B = D.blocks[j];
-      if (p.blocks[j].kind == BlockKind::kDiagonal) B.setOnes(); else B.setIdentity();
-    }
-    return D;
-  };
   BlockMatrix D = delaylmi::sdp::zeros(p.blocks);
   double t = 0;
   double first_estimate = kInf;
@@ -452,7 +391,7 @@ Side equality_side(const Problem& p, const BlockMatrix& X, const VectorXd& rhs, 
     if (attempt == 0) first_rho = rho;
     if (!std::isfinite(first_estimate)) break;
     if (attempt == 0) D = project(near_null());
-    if (attempt == 3) D = project(identity());
+    if (attempt == 3) D = project(identity_blocks(p));
     t = (std::max(0.0, -first_estimate) + first_rho + 1e-14) * std::pow(100.0, attempt % 3 + 1);
   }
   s.status = BoundStatus::kNoInteriorEqualityForm;
@@ -473,6 +412,12 @@ GramFactor factor_gram(const Problem& p) {
   f.llt.compute(f.g.value);
   if (f.llt.info() == Eigen::Success) f.sigma = gram_lower_bound(f.g, f.llt);
   return f;
+}
+
+// d = G̃⁻¹A(I) for lmi_side_moved (empty without a factor of G̃).
+VectorXd interior_direction(const Problem& p, const GramFactor& f) {
+  if (f.llt.info() != Eigen::Success || f.llt.rows() != p.num_constraints()) return {};
+  return f.llt.solve(apply_A(p, identity_blocks(p)));
 }
 
 void set_lower(RigorousBounds& out, Side s) {
@@ -526,7 +471,8 @@ const char* to_string(InfeasibilityProof p) {
 RigorousBounds bound_from_y(const Problem& problem, const VectorXd& y) {
   const auto t0 = std::chrono::steady_clock::now();
   RigorousBounds out;
-  set_lower(out, lmi_side(problem, &problem.C, y, trace_bounds(problem)));
+  const GramFactor f = factor_gram(problem);
+  set_lower(out, lmi_side_moved(problem, y, rigorous::trace_bounds(problem), interior_direction(problem, f)));
   out.verify_seconds = seconds_since(t0);
   return out;
 }
@@ -553,7 +499,7 @@ RigorousBounds verify_bounds(const Problem& problem, const Result& result) {
     Side s;
     bool proved = false;
     if (c.kind == Certificate::Kind::kPrimalInfeasible) {
-      s = lmi_side(problem, nullptr, c.y, trace_bounds(problem));
+      s = lmi_side(problem, nullptr, c.y, rigorous::trace_bounds(problem));
       proved = s.status == BoundStatus::kFinite && s.value > 0;
       if (s.status == BoundStatus::kFinite)
         s.reason = fmt::format("inf{{0 : A(X) = b, X ⪰ 0}} ≥ {:.6g} from the ray y ({})",
@@ -583,8 +529,9 @@ RigorousBounds verify_bounds(const Problem& problem, const Result& result) {
     out.verify_seconds = seconds_since(t0);
     return out;
   }
-  set_lower(out, lmi_side(problem, &problem.C, point.y, trace_bounds(problem)));
   const GramFactor f = factor_gram(problem);
+  set_lower(out, lmi_side_moved(problem, point.y, rigorous::trace_bounds(problem),
+                                interior_direction(problem, f)));
   set_upper(out, equality_side(problem, point.X, problem.b, f.g, f.llt, f.sigma));
   out.verify_seconds = seconds_since(t0);
   return out;
