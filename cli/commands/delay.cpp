@@ -1,11 +1,11 @@
-// `delaylmi delay FILE.toml`: a linear system with one delay of the user's own — the exact
-// crossing delays and stability intervals, and the certified delay range of each order of the
-// Bessel–Legendre hierarchy (docs/delay-systems.md).
+// `delaylmi delay FILE.toml`: a linear system with one or several delays of the user's own — the
+// exact crossing delays and stability intervals (one delay), and the certified delay range (the
+// delay scale c of h_i = c·nominal_i for several delays) of each order of the Bessel–Legendre
+// hierarchy (docs/delay-systems.md).
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
-#include <new>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -20,6 +20,7 @@
 #include "commands/commands.hpp"
 #include "commands/json_file.hpp"
 #include "commands/plot.hpp"
+#include "commands/run_command.hpp"
 
 namespace delaylmi::cli {
 namespace {
@@ -116,7 +117,17 @@ void plot_bounds(const Options& o, const ds::DelaySystemProblem& p,
   }
 }
 
-int run(const Options& o) {
+// "h1 = 2.50000, h2 = 5.00000": the delays at the scale c (several delays).
+std::string delays_text(const dl::LinearDelaySystem& s, double c) {
+  std::string out;
+  const std::vector<double> h = s.delays_at(c);
+  for (std::size_t i = 0; i < h.size(); ++i) {
+    out += fmt::format("{}h{} = {:.5f}", i == 0 ? "" : ", ", i + 1, h[i]);
+  }
+  return out;
+}
+
+int run(const Options& o, nlohmann::json& j) {
   ds::DelaySystemProblem p;
   dl::DelaySystemReport r;
   std::optional<dl::DelaySystemReport> bisection;
@@ -143,16 +154,21 @@ int run(const Options& o) {
                                : dl::SearchMethod::kBisection;
       bisection = dl::analyse_delay_system(p.system, opts);
     }
-  } catch (const std::bad_alloc&) {
-    fmt::print(stderr, "error: {}: out of memory\n", o.file);
-    return kExitFailure;
   } catch (const std::invalid_argument& e) {  // DelaySystemDataError, InvalidDelaySystem
-    fmt::print(stderr, "error: {}: {}\n", o.file, e.what());
-    return kExitInvalidInput;
+    throw std::invalid_argument(fmt::format("{}: {}", o.file, e.what()));
   }
   const dl::ExactReport& ex = r.exact;
+  const bool scaled = p.system.delays.size() > 1;
   if (!o.quiet) {
     fmt::print("{}\n", p.title.empty() ? o.file : p.title);
+    if (scaled) {
+      std::string nominal;
+      for (std::size_t i = 0; i < p.system.delays.size(); ++i) {
+        nominal += fmt::format("{}{:g}", i == 0 ? "" : ", ", p.system.delays[i].nominal);
+      }
+      fmt::print("{} delays h_i = c·nominal_i, nominal = ({}): the bounds below are scales c\n",
+                 p.system.delays.size(), nominal);
+    }
     fmt::print("exact ({}): unstable roots at h = 0+: {}; ", dl::to_string(ex.outcome),
                ex.unstable_at_zero);
     if (ex.delay_independent) {
@@ -197,19 +213,33 @@ int run(const Options& o) {
                  row.gap_percent ? fmt::format("{:.3f}", *row.gap_percent) : std::string("-"),
                  row.outside_exact ? "  OUTSIDE THE EXACT INTERVAL" : "");
     }
+    if (scaled) {
+      for (const dl::HierarchyRow& row : r.rows) {
+        const dl::HierarchyBound& b = row.bound;
+        if (b.certified_at_start && b.upper.certified) {
+          fmt::print("N={}: at c = {:.5f}: {}\n", b.order, *b.upper.certified,
+                     delays_text(p.system, *b.upper.certified));
+        }
+      }
+    }
     fmt::print("(search: {}, tolerance {:g} relative; each SDP certifies its own delay)\n",
                o.method, o.tolerance.value_or(p.tolerance));
   }
+  int code = kExitOk;
   if (!o.plot.empty()) {
     try {
       plot_bounds(o, p, r);
     } catch (const std::exception& e) {
       fmt::print(stderr, "error: --plot {}: {}\n", o.plot, e.what());
-      return kExitFailure;
+      code = kExitFailure;
     }
   }
-  nlohmann::json j;
   j["file"] = o.file;
+  j["delay_scale"] = scaled;  // several delays: the bounds are scales c of h_i = c·nominal_i
+  j["nominal_delays"] = nlohmann::json::array();
+  if (scaled) {
+    for (const dl::DelayTerm& d : p.system.delays) j["nominal_delays"].push_back(d.nominal);
+  }
   j["title"] = p.title;
   j["exact_outcome"] = dl::to_string(ex.outcome);
   j["exact_note"] = ex.note;
@@ -265,11 +295,13 @@ int run(const Options& o) {
     if (b.certified_at_start) h["certificate"] = certificate_json(b.upper.at_certified);
     if (b.lower && b.lower->certified) h["lower_certificate"] = certificate_json(b.lower->at_certified);
     if (bisection) h["comparison_sdps"] = bisection->rows[i].bound.sdps;
+    h["delays_at_bound"] = b.certified_at_start && b.upper.certified
+                               ? nlohmann::json(p.system.delays_at(*b.upper.certified))
+                               : nlohmann::json(nullptr);
     j["hierarchy"].push_back(h);
   }
   j["seconds"] = r.seconds;
-  write_json(o.json, j);
-  return kExitOk;
+  return code;
 }
 
 }  // namespace
@@ -277,8 +309,9 @@ int run(const Options& o) {
 void register_delay(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "delay",
-      "A linear system x' = A x + Ad x(t-h) from a TOML file: exact crossing delays and "
-      "stability intervals, certified delays of the Bessel-Legendre hierarchy");
+      "A linear system x' = A x + sum_i A_i x(t-h_i) from a TOML file: exact crossing delays "
+      "and stability intervals (one delay), certified delays (or delay scales) of the "
+      "Bessel-Legendre hierarchy");
   auto o = std::make_shared<Options>();
   cmd->add_option("FILE", o->file, "Problem file (.toml; [system], [analysis])")->required();
   cmd->add_option("--orders", o->orders, "Legendre orders N, e.g. 0,1,2 (default: the file's)")
@@ -295,8 +328,7 @@ void register_delay(CLI::App& app) {
   cmd->add_flag("--verbose", o->verbose, "One line per SDP on stderr");
   cmd->add_flag("--quiet", o->quiet, "Print nothing but errors (and --json -)");
   cmd->callback([o] {
-    const int code = run(*o);
-    if (code != kExitOk) throw CLI::RuntimeError(code);
+    run_command(o->file, o->json, [&](nlohmann::json& j) { return run(*o, j); });
   });
 }
 

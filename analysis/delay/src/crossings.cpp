@@ -170,6 +170,7 @@ std::string to_string(ExactOutcome o) {
     case ExactOutcome::kZeroRootAtAllDelays: return "zero_root_at_all_delays";
     case ExactOutcome::kSingularPencil: return "singular_pencil";
     case ExactOutcome::kMarginalAtZero: return "marginal_at_zero";
+    case ExactOutcome::kSeveralDelays: return "several_delays";
   }
   return "?";
 }
@@ -185,9 +186,12 @@ ExactReport exact_delay_analysis(const LinearDelaySystem& system, const ExactSet
   system.validate();
   st.validate();
   if (system.delays.size() != 1) {
-    throw InvalidDelaySystem(fmt::format(
-        "the exact analysis of {} delays: not yet supported (one delay only)",
-        system.delays.size()));
+    ExactReport several;
+    several.outcome = ExactOutcome::kSeveralDelays;
+    several.note = fmt::format(
+        "{} delays: the exact crossing analysis covers one delay; no exact margin is reported",
+        system.delays.size());
+    return several;
   }
   const MatrixXd& A = system.A;
   const MatrixXd& Ad = system.delays[0].matrix;

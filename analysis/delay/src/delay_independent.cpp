@@ -1,13 +1,14 @@
 // The delay-independent LMI of analysis/delay/delay_independent.hpp.
-#include <algorithm>
 #include <chrono>
-#include <cmath>
+#include <string>
+#include <vector>
 
 #include <fmt/format.h>
 
 #include <analysis/delay/delay_independent.hpp>
 #include <lmi/expression.hpp>
-#include <sdp/definiteness.hpp>
+
+#include "margin_verdict.hpp"
 
 namespace delaylmi::analysis::delay {
 
@@ -15,67 +16,50 @@ DelayIndependentTest test_delay_independent(const LinearDelaySystem& system,
                                             const HierarchyOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   system.validate();
-  if (system.delays.size() != 1) {
-    throw InvalidDelaySystem(fmt::format(
-        "the delay-independent test for {} delays: not yet supported (one delay only)",
-        system.delays.size()));
-  }
   const Eigen::MatrixXd& A = system.A;
-  const Eigen::MatrixXd& Ad = system.delays[0].matrix;
   const Eigen::Index n = A.rows();
-  lmi::Problem p;
+  const std::size_t K = system.delays.size();
+  detail::MarginProblem mp{lmi::Problem{}, {}, {}, {}};
+  lmi::Problem& p = mp.p;
   const auto P = p.symmetric(n, "P");
-  const auto S = p.symmetric(n, "S");
-  const auto t = p.scalar("t");
-  const lmi::Expr M = lmi::block_matrix({{lmi::He(P * A) + S, P * Ad}, {lmi::star, -S.expr}});
-  const char* margined[] = {"M", "P_pos", "S_pos"};
-  p.add("M", -M - lmi::times_identity(t, 2 * n) >= 0.0);
-  p.add("P_pos", P - lmi::times_identity(t, n) >= 0.0);
-  p.add("S_pos", S - lmi::times_identity(t, n) >= 0.0);
-  p.add("normalisation", lmi::trace(P) + lmi::trace(S) == 1.0);
-  p.add("t_at_most_1", t.expr <= 1.0);
-  p.maximize(t);
+  std::vector<lmi::Variable> S;
+  for (std::size_t i = 0; i < K; ++i) {
+    S.push_back(p.symmetric(n, K == 1 ? std::string("S") : fmt::format("S{}", i + 1)));
+  }
+  mp.t = p.scalar("t");
+  // M: the first block row [AᵀP + PA + Σ S_i, P A_1, …, P A_K], then −S_i on the diagonal.
+  lmi::Expr top_left = lmi::He(P * A);
+  for (const lmi::Variable& Si : S) top_left += Si.expr;
+  std::vector<std::vector<lmi::Cell>> rows(K + 1, std::vector<lmi::Cell>(K + 1, lmi::zero));
+  rows[0][0] = top_left;
+  for (std::size_t i = 0; i < K; ++i) {
+    rows[0][i + 1] = lmi::Expr(P * system.delays[i].matrix);
+    rows[i + 1][0] = lmi::star;
+    rows[i + 1][i + 1] = lmi::Expr(-S[i].expr);
+  }
+  const lmi::Expr M = lmi::block_matrix(rows);
+  const auto tI = [&](Eigen::Index size) { return lmi::times_identity(mp.t, size); };
+  mp.add_margined("M", -M - tI(static_cast<Eigen::Index>(K + 1) * n) >= 0.0);
+  mp.add_margined("P_pos", P - tI(n) >= 0.0);
+  lmi::Expr traces = lmi::trace(P);
+  for (std::size_t i = 0; i < K; ++i) {
+    mp.add_margined(K == 1 ? std::string("S_pos") : fmt::format("S{}_pos", i + 1),
+                    S[i] - tI(n) >= 0.0);
+    traces += lmi::trace(S[i]);
+  }
+  mp.add_required("normalisation", traces == 1.0);
+  p.add("t_at_most_1", mp.t.expr <= 1.0);
+  p.maximize(mp.t);
   const lmi::Result r = lmi::solve(p, options.solve);
   DelayIndependentTest out;
   out.status = r.status;
   out.message = r.message;
   out.scalars = r.size.used_scalar_variables;
-  if (r.y) {
-    const double tv = r.value(t)(0, 0);
-    const auto is_margined = [&](const std::string& name) {
-      return std::find_if(std::begin(margined), std::end(margined),
-                          [&](const char* m) { return name == m; }) != std::end(margined);
-    };
-    double verified = HUGE_VAL;
-    bool others_ok = true;
-    for (const lmi::ConstraintCheck& c : r.checks) {
-      if (is_margined(c.name)) {
-        verified = std::min(verified, c.min_eigenvalue + tv);
-      } else if (c.name != "t_at_most_1") {
-        others_ok = others_ok && c.satisfied;
-      }
-    }
-    out.verified_margin = verified;
-    out.numerically_feasible = others_ok && verified > 0;
-    if (verified > 0) {
-      // λmin(E − t·I) > −t, i.e. λmin(E) > 0, for the exact matrices at the point.
-      sdp::ProofOptions proof;
-      proof.exact_max_order = 40;
-      double margin = HUGE_VAL;
-      bool proved = true;
-      for (std::size_t i = 0; i < r.checks.size() && proved; ++i) {
-        if (!is_margined(r.checks[i].name)) continue;
-        const lmi::Expr& e = p.constraints()[i].expr;
-        const sdp::DefinitenessProof pr =
-            sdp::prove_eigenvalue_bound(e.constant(), e.coefficients(), *r.y, -tv, true, proof);
-        proved = pr.verdict == sdp::Verdict::kProved;
-        margin = std::min(margin, std::nextafter(std::nextafter(pr.lower_bound + tv, -HUGE_VAL),
-                                                 -HUGE_VAL));
-      }
-      if (proved) out.proved_margin = margin > 0 ? margin : std::nextafter(0.0, 1.0);
-    }
-    out.proved_feasible = out.proved_margin.has_value();
-  }
+  const detail::MarginVerdict v = detail::margin_verdict(mp, r);
+  out.verified_margin = v.verified_margin;
+  out.proved_margin = v.proved_margin;
+  out.numerically_feasible = v.numerically_feasible;
+  out.proved_feasible = v.proved_feasible;
   out.feasible =
       options.decide_on == Evidence::kProved ? out.proved_feasible : out.numerically_feasible;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

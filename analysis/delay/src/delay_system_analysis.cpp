@@ -12,11 +12,6 @@ DelaySystemReport analyse_delay_system(const LinearDelaySystem& system,
                                        const std::function<void(int, const SearchStep&)>& progress) {
   const auto t0 = std::chrono::steady_clock::now();
   system.validate();
-  if (system.delays.size() != 1) {
-    throw InvalidDelaySystem(
-        fmt::format("systems with {} delays: not yet supported (one delay only)",
-                    system.delays.size()));
-  }
   if (options.orders.empty()) throw InvalidDelaySystem("orders: expected at least one order");
   for (const int N : options.orders) {
     if (N < 0 || N > kMaxLegendreOrder)

@@ -12,6 +12,13 @@ Eigen::MatrixXd LinearDelaySystem::zero_delay_matrix() const {
   return M;
 }
 
+std::vector<double> LinearDelaySystem::delays_at(double c) const {
+  if (delays.size() == 1) return {c};
+  std::vector<double> h;
+  for (const DelayTerm& d : delays) h.push_back(c * d.nominal);
+  return h;
+}
+
 void LinearDelaySystem::validate() const {
   if (A.rows() < 1 || A.rows() != A.cols()) {
     throw InvalidDelaySystem(

@@ -37,80 +37,28 @@ MatrixXd selector(Index n, Index block, Index dim) {
   return S;
 }
 
+
 Layout make_layout(const ScaledModel& model,
                    const VectorXd& k,
                    const LegendreOrders& orders,
                    double alpha) {
-  Layout L;
-  L.n = model.n();
-  const Index n = L.n;
   // Distinct positive scaled delays, sorted (§3.1); equal delays give one segment.
-  std::vector<double> eta;
-  for (const double h : {model.hf, model.hg}) {
-    if (h > 0) eta.push_back(h);
+  const std::vector<double> eta = delay::segment_ends({model.hf, model.hg});
+  std::vector<int> segment_orders;
+  for (std::size_t j = 0; j < eta.size(); ++j) {
+    segment_orders.push_back(j == 0 ? orders.n1 : orders.n2);
   }
-  std::sort(eta.begin(), eta.end());
-  if (eta.size() == 2 && eta[1] - eta[0] <= 1e-12 * eta[1]) eta.pop_back();
-  L.m = static_cast<Index>(eta.size());
-  auto slot = [&](double h) -> Index {
-    if (!(h > 0)) return 0;
-    for (Index j = 0; j < L.m; ++j) {
-      if (std::abs(eta[static_cast<std::size_t>(j)] - h) <= 1e-12 * h) return j + 1;
-    }
-    return 0;  // unreachable: every positive delay is a segment end
-  };
-  Index sum_orders = 0;
-  for (Index j = 0; j < L.m; ++j) {
-    L.order.push_back(j == 0 ? orders.n1 : orders.n2);
-    L.delta.push_back(eta[static_cast<std::size_t>(j)] -
-                      (j == 0 ? 0.0 : eta[static_cast<std::size_t>(j - 1)]));
-    sum_orders += L.order.back();
-  }
-  L.dim = n * (1 + L.m + sum_orders);
-  L.pdim = n * (1 + sum_orders);
-  for (Index j = 0; j <= L.m; ++j) L.E.push_back(selector(n, j, L.dim));
-  L.Ux = selector(n, 0, L.pdim);
-  Index xi_block = 1 + L.m;
-  Index z_block = 1;
-  for (Index j = 0; j < L.m; ++j) {
-    L.W.emplace_back();
-    L.U.emplace_back();
-    for (int i = 0; i < L.order[static_cast<std::size_t>(j)]; ++i) {
-      L.W.back().push_back(selector(n, xi_block++, L.dim));
-      L.U.back().push_back(selector(n, z_block++, L.pdim));
-    }
-  }
+  Layout L;
+  static_cast<delay::SegmentedLayout&>(L) =
+      delay::segmented_layout(model.n(), eta, segment_orders, delay::FunctionalState::kMeans);
   // Velocity row Ā = (A0 + αT I) E_x + b r(k) with the exponential weights of §2.
-  L.A = model.A0 + alpha * model.T * MatrixXd::Identity(n, n);
-  L.slot_f = slot(model.hf);
-  L.slot_g = slot(model.hg);
+  L.A = model.A0 + alpha * model.T * MatrixXd::Identity(L.n, L.n);
+  L.slot_f = L.slot(model.hf);
+  L.slot_g = L.slot(model.hg);
   L.weight_f = std::exp(alpha * model.tau_f);
   L.weight_g = std::exp(alpha * model.tau_g);
-  L.Abar = L.A * L.E[0] + model.b * velocity_row(model, L, k);
-  // F_{j,i} = E_{j−1} − (−1)^i E_j − 2 Σ_{p<i, i−p odd} (2p+1) W_{j,p}.
-  for (Index j = 0; j < L.m; ++j) {
-    const auto& Wj = L.W[static_cast<std::size_t>(j)];
-    L.F.emplace_back();
-    for (int i = 0; i <= L.order[static_cast<std::size_t>(j)]; ++i) {
-      MatrixXd Fi = L.E[static_cast<std::size_t>(j)] -
-                    (i % 2 == 0 ? 1.0 : -1.0) * L.E[static_cast<std::size_t>(j + 1)];
-      for (int p = i - 1; p >= 0; p -= 2) Fi -= 2.0 * (2 * p + 1) * Wj[static_cast<std::size_t>(p)];
-      L.F.back().push_back(Fi);
-    }
-  }
-  L.H = MatrixXd::Zero(L.pdim, L.dim);
-  L.G = MatrixXd::Zero(L.pdim, L.dim);
-  L.H.topRows(n) = L.E[0];
-  L.G.topRows(n) = L.Abar;
-  Index row = n;
-  for (Index j = 0; j < L.m; ++j) {
-    for (int i = 0; i < L.order[static_cast<std::size_t>(j)]; ++i) {
-      L.H.middleRows(row, n) = L.W[static_cast<std::size_t>(j)][static_cast<std::size_t>(i)];
-      L.G.middleRows(row, n) = L.F[static_cast<std::size_t>(j)][static_cast<std::size_t>(i)] /
-                               L.delta[static_cast<std::size_t>(j)];
-      row += n;
-    }
-  }
+  // G = [Ā; F_{j,i}/δ_j] (F_{j,i} of §3.2).
+  delay::with_dynamics(L, L.A * L.E[0] + model.b * velocity_row(model, L, k));
   return L;
 }
 

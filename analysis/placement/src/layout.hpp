@@ -7,6 +7,7 @@
 
 #include <Eigen/Dense>
 
+#include <analysis/delay/bessel_legendre_functional.hpp>
 #include <analysis/placement/bessel_legendre_analysis.hpp>
 #include <lmi/expression.hpp>
 #include <lmi/problem.hpp>
@@ -18,21 +19,10 @@ using Eigen::MatrixXd;
 using Eigen::VectorXd;
 using lmi::Expr;
 
-// The selectors and the derived rows of §3.1–§3.2 for one (model, k, orders, α).
-struct Layout {
-  Index n = 0;                           // 2N
-  Index m = 0;                           // segments
-  Index dim = 0;                         // dim ξ
-  Index pdim = 0;                        // dim z = dim Ppos
-  std::vector<double> delta;             // δj
-  std::vector<int> order;                // Nj
-  std::vector<MatrixXd> E;               // E[0] = E_x, E[j] = x(t − ηj), n × dim
-  std::vector<std::vector<MatrixXd>> W;  // W[j][i] = w_{j+1,i}, n × dim
-  std::vector<std::vector<MatrixXd>> U;  // U[j][i]: block of w_{j+1,i} in z, n × pdim
-  MatrixXd Ux;                           // block of x in z, n × pdim
-  MatrixXd Abar;                         // Ā, n × dim
-  std::vector<std::vector<MatrixXd>> F;  // F[j][i], i = 0..Nj
-  MatrixXd H, G;                         // z = Hξ, ż = Gξ
+// The selectors and the derived rows of §3.1–§3.2 for one (model, k, orders, α): the segmented
+// Bessel–Legendre functional of analysis/delay (z = [x; w_{j,i}], FunctionalState::kMeans) with
+// the closed-loop row Ā = A E_x + b r(k).
+struct Layout : delay::SegmentedLayout {
   // The closed-loop data behind Ā (§2, §3.2): Ā = A E_x + b r(k).
   MatrixXd A;             // A0 + αT I
   Index slot_f = 0;       // block of x(t − hf) in ξ (0: x(t))
@@ -65,48 +55,10 @@ Layout finsler_layout(const Layout& L);
 /// Ad = [−I, Ā] = Ā·pad − E_ẋ (n × dim_d): Ad ξ_d = 0 is ẋ = Ā ξ.
 MatrixXd finsler_constraint(const Layout& L);
 
-inline MatrixXd he(const MatrixXd& X) { return X + X.transpose(); }
-inline Expr he(const Expr& X) { return lmi::He(X); }
-
-// Φ of §3.3, for M = lmi::Expr (the SDP) or MatrixXd (the a-posteriori check).
-template <class M>
-M assemble_phi(const Layout& L, const M& P, const std::vector<M>& S, const std::vector<M>& R) {
-  const MatrixXd Ht = L.H.transpose();
-  M phi = he(M(Ht * P * L.G));
-  const MatrixXd AbarT = L.Abar.transpose();
-  for (Index j = 0; j < L.m; ++j) {
-    const auto ju = static_cast<std::size_t>(j);
-    const MatrixXd& Ea = L.E[ju];
-    const MatrixXd& Eb = L.E[ju + 1];
-    const MatrixXd EaT = Ea.transpose();
-    const MatrixXd EbT = Eb.transpose();
-    phi += M(EaT * S[ju] * Ea);
-    phi -= M(EbT * S[ju] * Eb);
-    phi += M(AbarT * (L.delta[ju] * L.delta[ju] * R[ju]) * L.Abar);
-    for (int i = 0; i <= L.order[ju]; ++i) {
-      const MatrixXd& Fi = L.F[ju][static_cast<std::size_t>(i)];
-      const MatrixXd FiT = Fi.transpose();
-      phi -= M(FiT * ((2.0 * i + 1.0) * R[ju]) * Fi);
-    }
-  }
-  return phi;
-}
-
-// Ppos = P + blkdiag(0_n, ⊕_j ⊕_{i<Nj} (2i+1) δj S_j).
-template <class M>
-M assemble_ppos(const Layout& L, const M& P, const std::vector<M>& S) {
-  M ppos = P;
-  for (Index j = 0; j < L.m; ++j) {
-    const auto ju = static_cast<std::size_t>(j);
-    for (int i = 0; i < L.order[ju]; ++i) {
-      const MatrixXd& Ui = L.U[ju][static_cast<std::size_t>(i)];
-      const MatrixXd UiT = Ui.transpose();
-      ppos += M(UiT * (((2.0 * i + 1.0) * L.delta[ju]) * S[ju]) * Ui);
-    }
-  }
-  return ppos;
-}
-
+// Φ of §3.3 and Ppos, for M = lmi::Expr (the SDP) or MatrixXd (the a-posteriori check): the
+// functional's (analysis/delay/bessel_legendre_functional.hpp).
+using delay::assemble_phi;
+using delay::assemble_ppos;
 
 /// The variables of the normalised margin SDP of §3.4.
 struct MarginVariables {

@@ -16,7 +16,14 @@
 /// tr P_N + tr S + tr R = 1 (the LMIs are homogeneous, so without it t* would only be 0 or 1);
 /// the delay is certified when t* > 0, and proved when λmin > 0 is proved for the exact matrices
 /// at the returned point (sdp/definiteness.hpp).
-
+///
+/// Several delays h_i = c·nominal_i (LinearDelaySystem::delays_at) use the segmented functional
+/// of bessel_legendre_functional.hpp with the order N on every segment [η_{j−1}, η_j] between
+/// the distinct delays: ξ = [x; x(t−η_1); …; x(t−η_m); Ω_{1,·}/δ_1; …; Ω_{m,·}/δ_m], F_0 = A e_1 +
+/// Σ_i A_i e_{slot(h_i)}, one S_j, R_j per segment, Φ_N = He(Hᵀ P_N G) + Σ_j (E_{j−1}ᵀS_jE_{j−1} −
+/// E_jᵀS_jE_j) + Σ_j δ_j² F_0ᵀR_jF_0 − Σ_j Σ_i (2i+1) F_{j,i}ᵀR_jF_{j,i}, and the normalisation
+/// tr P_N + Σ_j (tr S_j + tr R_j) = 1. For one segment this is Theorem 1 above, block for block;
+/// equal delays share a segment (their matrices add in F_0).
 #include <functional>
 #include <optional>
 #include <string>
@@ -40,10 +47,10 @@ struct HierarchyOptions {
   [[nodiscard]] static lmi::SolveOptions default_solve_options();
 };
 
-/// One SDP: the order-N LMI at one delay.
+/// One SDP: the order-N LMI at one delay (or delay scale c, for several delays).
 struct HierarchyTest {
   int order = 0;
-  double delay = 0;
+  double delay = 0;  // h, or c for several delays
   bool feasible = false;              // the verdict HierarchyOptions::decide_on chose
   bool numerically_feasible = false;  // every LMI's λmin, computed in double, is > 0
   bool proved_feasible = false;       // λmin > 0 proved for the exact matrices at the point
@@ -54,13 +61,15 @@ struct HierarchyTest {
   std::string message;
   Eigen::Index scalars = 0;  // scalar decision variables used
   std::string blocks;        // "8×1, 2×2, 1×1 (LP)"
-  Eigen::Index phi_order = 0;  // (N+2)n
+  Eigen::Index phi_order = 0;  // dim ξ: (N+2)n for one delay, n(1 + m(N+1)) for m segments
   double seconds = 0;
 };
 
 /// The margin-form problem (variables P, S, R, t; constraints "Phi", "P_pos", "S_pos",
-/// "R_pos", "normalisation", "t_at_most_1"). Throws InvalidDelaySystem for invalid data, an
-/// order outside 0..kMaxLegendreOrder, a delay that is not finite and > 0 or several delays.
+/// "R_pos", "normalisation", "t_at_most_1"; with m ≥ 2 segments S1, R1, …, "S1_pos", …,
+/// "R1_pos", …). `delay` is h for one delay and the scale c of h_i = c·nominal_i for several.
+/// Throws InvalidDelaySystem for invalid data, an order outside 0..kMaxLegendreOrder, a delay
+/// (scale) that is not finite and > 0, or several delays whose nominal values are all 0.
 [[nodiscard]] lmi::Problem hierarchy_problem(const LinearDelaySystem& system, double delay,
                                              int order);
 
@@ -134,7 +143,8 @@ struct HierarchyBound {
 };
 
 /// The largest delay (and, with lower_end, the smallest) at which the order-N LMI is
-/// certified, by SearchSettings::method. Each SDP certifies its own delay; calling the bracket a
+/// certified, by SearchSettings::method; for several delays the largest (smallest) scale c
+/// (the delays there are system.delays_at(c), and the settings' delays are scales). Each SDP certifies its own delay; calling the bracket a
 /// delay interval assumes, as the published searches do, that the certified set is an interval.
 /// `progress` gets one call per SDP.
 [[nodiscard]] HierarchyBound hierarchy_max_delay(

@@ -38,6 +38,7 @@ enum class ExactOutcome {
   kZeroRootAtAllDelays,  // det(A + Ad) = 0: s = 0 is a root for every h (never asymptotically stable)
   kSingularPencil,     // the quadratic pencil is singular (det ≡ 0 in z): not decided
   kMarginalAtZero,     // A + Ad has an eigenvalue on the imaginary axis: the count at 0⁺ is unknown
+  kSeveralDelays,      // more than one delay: not analysed (the method covers one delay)
 };
 [[nodiscard]] std::string to_string(ExactOutcome o);
 
@@ -81,8 +82,8 @@ struct ExactReport {
   double delay_cap = 0;            // the cap the list was made with
 };
 
-/// The exact analysis of a system with one delay (throws InvalidDelaySystem otherwise, or for
-/// invalid data: the message says "not yet supported" for several delays).
+/// The exact analysis of a system with one delay (throws InvalidDelaySystem for invalid data);
+/// for several delays the outcome is kSeveralDelays, with no crossings and no margin.
 [[nodiscard]] ExactReport exact_delay_analysis(const LinearDelaySystem& system,
                                                const ExactSettings& settings = {});
 

@@ -1,8 +1,9 @@
 #pragma once
 /// \file
-/// The whole analysis of a linear system with one delay, as `delaylmi delay` runs it: the exact
-/// crossing analysis (crossings.hpp) and, for each Legendre order N, the certified delay range
-/// of the Bessel–Legendre hierarchy (bessel_legendre_hierarchy.hpp), compared with each other.
+/// The whole analysis of a linear system with one or several delays, as `delaylmi delay` runs
+/// it: the exact crossing analysis (crossings.hpp, one delay) and, for each Legendre order N,
+/// the certified delay range of the Bessel–Legendre hierarchy (bessel_legendre_hierarchy.hpp;
+/// for several delays the range of the scale c of h_i = c·nominal_i), compared with each other.
 
 #include <functional>
 #include <optional>
@@ -46,8 +47,8 @@ struct DelaySystemReport {
   double seconds = 0;
 };
 
-/// Throws InvalidDelaySystem for invalid data or options, an order outside 0..8, or several
-/// delays ("not yet supported"). `progress` gets (N, step) for every SDP.
+/// Throws InvalidDelaySystem for invalid data or options or an order outside 0..8. `progress`
+/// gets (N, step) for every SDP.
 [[nodiscard]] DelaySystemReport analyse_delay_system(
     const LinearDelaySystem& system, const DelaySystemOptions& options = {},
     const std::function<void(int, const SearchStep&)>& progress = {});

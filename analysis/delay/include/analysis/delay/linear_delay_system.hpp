@@ -2,7 +2,8 @@
 /// \file
 /// A linear system with discrete delays, ẋ(t) = A x(t) + Σ_i A_i x(t − h_i), as the user gives
 /// it: the matrices and, for each delay, a nominal value (the delays of the analyses are
-/// h_i = c·nominal_i; with one delay the nominal value is not used).
+/// h_i = c·nominal_i for the delay scale c; with one delay the nominal value is not used and
+/// the scale is the delay, h = c).
 
 #include <stdexcept>
 #include <string>
@@ -29,6 +30,8 @@ struct LinearDelaySystem {
   std::vector<DelayTerm> delays;  // at least one
 
   [[nodiscard]] Eigen::Index order() const { return A.rows(); }
+  /// The delays at the scale c: {c} for one delay, {c·nominal_i} for several.
+  [[nodiscard]] std::vector<double> delays_at(double c) const;
   /// A + Σ A_i: the system at zero delay.
   [[nodiscard]] Eigen::MatrixXd zero_delay_matrix() const;
   /// Throws InvalidDelaySystem naming the key ("A", "delay[2].matrix", ...): A square and
