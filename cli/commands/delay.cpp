@@ -169,12 +169,14 @@ int run(const Options& o, nlohmann::json& j) {
       fmt::print("{} delays h_i = c·nominal_i, nominal = ({}): the bounds below are scales c\n",
                  p.system.delays.size(), nominal);
     }
-    fmt::print("exact ({}): unstable roots at h = 0+: {}; ", dl::to_string(ex.outcome),
-               ex.unstable_at_zero);
-    if (ex.delay_independent) {
-      fmt::print("no crossing: stable for every delay\n");
+    if (ex.outcome == dl::ExactOutcome::kSeveralDelays) {
+      fmt::print("exact ({}): not computed\n", dl::to_string(ex.outcome));
     } else {
-      fmt::print("delay margin {}\n", fmt_opt(ex.delay_margin, "none"));
+      fmt::print("exact ({}): unstable roots at h = 0+: {}; {}\n", dl::to_string(ex.outcome),
+                 ex.unstable_at_zero,
+                 ex.delay_independent
+                     ? std::string("no crossing: stable for every delay")
+                     : fmt::format("delay margin {}", fmt_opt(ex.delay_margin, "none")));
     }
     for (const dl::StabilityInterval& iv : ex.stability_intervals) {
       fmt::print("  stable for h in ({:.6f}, {})\n", iv.lower,
@@ -198,7 +200,8 @@ int run(const Options& o, nlohmann::json& j) {
         r.explored_interval && r.explored_interval->upper
             ? fmt::format("{:.5f}", *r.explored_interval->upper) : std::string("-");
     fmt::print("\n{:>2}  {:<22} {:<21} {:>7} {:<27} {:>4}{} {:>8} {:>9} {:>7}\n", "N",
-               "certified delay", "evidence", "scalars", "blocks", "SDPs",
+               scaled ? "certified scale c" : "certified delay", "evidence", "scalars", "blocks",
+               "SDPs",
                bisection ? fmt::format(" {:>6}", o.method == "bisection" ? "model" : "bisect")
                          : std::string(),
                "seconds", "exact", "gap %");

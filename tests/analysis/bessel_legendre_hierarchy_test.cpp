@@ -120,7 +120,8 @@ TEST(BesselLegendre, InvalidArguments) {
   EXPECT_THROW((void)dl::test_hierarchy(benchmark1(), -1.0, 1), dl::InvalidDelaySystem);
   EXPECT_THROW((void)dl::test_hierarchy(benchmark1(), std::nan(""), 1), dl::InvalidDelaySystem);
   dl::LinearDelaySystem two = benchmark1();
-  two.delays.push_back({MatrixXd::Zero(2, 2), 1.0});
+  two.delays.push_back({MatrixXd::Zero(2, 2), 0.0});
+  two.delays[0].nominal = 0;  // every delay 0: nothing to analyse
   EXPECT_THROW((void)dl::test_hierarchy(two, 1.0, 1), dl::InvalidDelaySystem);
   dl::SearchSettings s;
   s.tolerance = 0;

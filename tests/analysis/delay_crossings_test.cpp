@@ -137,12 +137,12 @@ TEST(DelayCrossings, InvalidInput) {
   EXPECT_THROW((void)dl::exact_delay_analysis(s), dl::InvalidDelaySystem);
   s = system2({-2, 0, 0, -0.9}, {-1, 0, -1, -1});
   s.delays.push_back({MatrixXd::Zero(2, 2), 2.0});
-  try {
-    (void)dl::exact_delay_analysis(s);
-    ADD_FAILURE() << "two delays accepted";
-  } catch (const dl::InvalidDelaySystem& e) {
-    EXPECT_NE(std::string(e.what()).find("not yet supported"), std::string::npos) << e.what();
-  }
+  // Several delays: not analysed, and no margin is claimed.
+  const dl::ExactReport several = dl::exact_delay_analysis(s);
+  EXPECT_EQ(several.outcome, dl::ExactOutcome::kSeveralDelays);
+  EXPECT_FALSE(several.delay_margin.has_value());
+  EXPECT_FALSE(several.delay_independent);
+  EXPECT_TRUE(several.stability_intervals.empty());
 }
 
 TEST(DelayCrossings, ZeroRootAtAllDelays) {

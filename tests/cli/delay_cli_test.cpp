@@ -80,14 +80,35 @@ TEST_F(DelayCliTest, BadInputIsExit2) {
             2);
   EXPECT_EQ(run("delay '" + write("c.toml", a +
                                                "[[system.delay]]\nmatrix = [[0.0, 0.0], [0.0, 0.0]]\n"
-                                               "nominal = 1.0\n[[system.delay]]\n"
-                                               "matrix = [[0.0, 0.0], [0.0, 0.0]]\nnominal = 2.0\n")
+                                               "nominal = -1.0\n")
                                .string() +
                 "'"),
             2);
-  EXPECT_NE(read(dir_ / "stderr").find("not yet supported"), std::string::npos);
+  EXPECT_NE(read(dir_ / "stderr").find("system.delay[1].nominal"), std::string::npos);
   EXPECT_EQ(run("delay '" + (dir_ / "missing.toml").string() + "'"), 2);
   EXPECT_EQ(run("delay '" + (kData / "seuret2015_example1.toml").string() + "' --orders 9"), 2);
+}
+
+TEST_F(DelayCliTest, TwoDelaysScaleTogether) {
+  // x' = A x + A1 x(t − c) + A2 x(t − 2c) (the second-order loop of
+  // tests/analysis/several_delays_test.cpp): bounds are scales c, no exact margin is claimed.
+  const fs::path f = write("two.toml",
+                           "[system]\nA = [[0.0, 1.0], [-1.0, -1.0]]\n"
+                           "[[system.delay]]\nmatrix = [[0.0, 0.0], [0.0, -1.5]]\nnominal = 1.0\n"
+                           "[[system.delay]]\nmatrix = [[0.0, 0.0], [-0.5, 0.0]]\nnominal = 2.0\n"
+                           "[analysis]\norders = [1]\nstart_delay = 0.05\n");
+  ASSERT_EQ(run("delay '" + f.string() + "' --json -"), 0) << read(dir_ / "stderr");
+  const std::string out = read(dir_ / "stdout");
+  EXPECT_NE(out.find("certified scale c"), std::string::npos) << out;
+  const nlohmann::json j = nlohmann::json::parse(out.substr(out.find("{\n")));
+  EXPECT_TRUE(j.at("delay_scale").get<bool>());
+  EXPECT_EQ(j.at("exact_outcome"), "several_delays");
+  EXPECT_TRUE(j.at("delay_margin").is_null());
+  EXPECT_FALSE(j.at("delay_independent").get<bool>());
+  const nlohmann::json& row = j.at("hierarchy")[0];
+  const double c = row.at("max_delay").get<double>();
+  EXPECT_GT(c, 0.05);
+  EXPECT_DOUBLE_EQ(row.at("delays_at_bound")[1].get<double>(), 2 * c);
 }
 
 TEST_F(DelayCliTest, Benchmark2Interval) {
