@@ -141,8 +141,8 @@ int run(const Options& o, nlohmann::json& j) {
         o.method == "bisection" ? dl::SearchMethod::kBisection : dl::SearchMethod::kPowerLaw;
     const auto progress = [&](int N, const dl::SearchStep& s) {
       if (o.verbose) {
-        fmt::print(stderr, "N={} SDP {:>3} {:<6} h = {:.6f}  margin {:>11}  {}\n", N, s.sdp,
-                   dl::to_string(s.phase), s.delay,
+        fmt::print(stderr, "N={} SDP {:>3} {:<6} {} = {:.6f}  margin {:>11}  {}\n", N, s.sdp,
+                   dl::to_string(s.phase), p.system.delays.size() > 1 ? "c" : "h", s.delay,
                    s.margin ? fmt::format("{:.3e}", *s.margin) : std::string("none"),
                    s.feasible ? (s.proved ? "proved" : "numerically verified") : "not certified");
       }

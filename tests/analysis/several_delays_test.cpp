@@ -2,6 +2,8 @@
 // equal delays are one delay with the matrices added, a system stable for all delays is
 // certified up to the cap, and a two-delay system's certified scale never exceeds the exact
 // one found from the delayed spectrum along the ray (analysis/receptance/spectrum.hpp).
+#include <string>
+
 #include <gtest/gtest.h>
 
 #include <analysis/delay/bessel_legendre_hierarchy.hpp>
@@ -74,6 +76,7 @@ TEST(SeveralDelays, NeverAboveTheDelayedSpectrum) {
     ASSERT_LT(hi, 100) << "stable along the whole ray";
   }
   while (hi - lo > 1e-6 * hi) (spectrum_stable(0.5 * (lo + hi)) ? lo : hi) = 0.5 * (lo + hi);
+  RecordProperty("exact_scale", std::to_string(lo));
   dl::SearchSettings search;
   search.start_delay = 0.05;
   double previous = 0;

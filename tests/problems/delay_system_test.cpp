@@ -53,13 +53,17 @@ nominal = 2.5
 )", "t.toml");
   ASSERT_EQ(p.system.delays.size(), 2u);
   EXPECT_EQ(p.system.delays[1].nominal, 2.5);
-  // Several delays are read, but not analysed yet.
-  try {
-    (void)dl::analyse_delay_system(p.system);
-    ADD_FAILURE() << "two delays analysed";
-  } catch (const dl::InvalidDelaySystem& e) {
-    EXPECT_NE(std::string(e.what()).find("not yet supported"), std::string::npos);
-  }
+  // Several delays are analysed as scales c of h_i = c·nominal_i: |−0.5| + |0.3| < 2, stable
+  // for all delays, so the hierarchy runs into the cap and the delay-independent LMI holds.
+  dl::DelaySystemOptions o;
+  o.orders = {0};
+  o.search.max_delay = 20;
+  const dl::DelaySystemReport r = dl::analyse_delay_system(p.system, o);
+  EXPECT_EQ(r.exact.outcome, dl::ExactOutcome::kSeveralDelays);
+  ASSERT_TRUE(r.delay_independent_lmi.has_value());
+  EXPECT_TRUE(r.delay_independent_lmi->proved_feasible);
+  ASSERT_EQ(r.rows.size(), 1u);
+  EXPECT_TRUE(r.rows[0].bound.upper.at_limit);
 }
 
 TEST(DelaySystemFile, RejectsBadInput) {
