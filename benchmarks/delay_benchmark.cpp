@@ -81,7 +81,7 @@ void BM_HierarchySdp(benchmark::State& state) {
 void sizes(benchmark::internal::Benchmark* b) {
   for (const int N : {0, 1, 2, 4, 8}) {
     for (const int n : {2, 4, 8, 16}) {
-      if (n * (N + 1) <= 72) b->Args({n, N});
+      if (n * (N + 1) <= 80) b->Args({n, N});
     }
   }
 }
