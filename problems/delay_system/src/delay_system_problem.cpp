@@ -12,30 +12,18 @@
 #include <analysis/delay/bessel_legendre_hierarchy.hpp>
 #include <problems/arm_joint/data_error.hpp>
 
+#include "../../common/src/toml_reader.hpp"
+
 namespace delaylmi::problems::delay_system {
 namespace {
 
 using Error = DelaySystemDataError;
 
-// Typed reads with messages "<origin>:<line>:<col>: key 'table.key': …".
-class Reader {
+// Typed reads with messages "<origin>:<line>:<col>: key 'table.key': …" (the shared ones of
+// problems/common/src/toml_reader.hpp, and the delay file's own).
+class Reader : public common::TomlReader<Error> {
  public:
-  Reader(std::string_view text, std::string_view origin) : origin_(origin) {
-    try {
-      root_ = toml::parse(text, origin);
-    } catch (const toml::parse_error& e) {
-      throw Error(fmt::format("{}:{}:{}: {}", origin_, e.source().begin.line,
-                              e.source().begin.column, e.description()));
-    }
-  }
-
-  const std::string& origin() const { return origin_; }
-  const toml::table& root() const { return root_; }
-
-  std::string where(const toml::node& n, std::string_view key) const {
-    return fmt::format("{}:{}:{}: key '{}'", origin_, n.source().begin.line,
-                       n.source().begin.column, key);
-  }
+  using TomlReader::TomlReader;
 
   const toml::table* table(const toml::table& parent, std::string_view name,
                            std::string_view full) const {
@@ -57,18 +45,6 @@ class Reader {
                                              : fmt::format("{}.{}", prefix, k.str());
       throw Error(fmt::format("{}: unknown key (expected one of {})", where(n, key), list));
     }
-  }
-
-  double number(const toml::node& n, std::string_view key) const {
-    const auto v = n.value<double>();
-    if (!v || !std::isfinite(*v)) throw Error(where(n, key) + ": expected a finite number");
-    return *v;
-  }
-
-  std::string string(const toml::node& n, std::string_view key) const {
-    const auto v = n.value<std::string>();
-    if (!v) throw Error(where(n, key) + ": expected a string");
-    return *v;
   }
 
   PrintedNumber printed(const toml::node& n, std::string_view key) const {
@@ -106,10 +82,6 @@ class Reader {
     }
     return M;
   }
-
- private:
-  std::string origin_;
-  toml::table root_;
 };
 
 void read_system(const Reader& r, DelaySystemProblem& out) {

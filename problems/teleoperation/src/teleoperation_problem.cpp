@@ -12,48 +12,35 @@
 #include <fmt/core.h>
 #include <toml++/toml.h>
 
+#include "../../common/src/toml_reader.hpp"
+
 namespace delaylmi::problems::teleoperation {
 namespace {
 
 using Error = TeleoperationDataError;
 
 // Typed reads from one parsed file, with messages "<origin>:<line>:<col>: key 'table.key': …".
-class Reader {
+class Reader : public common::TomlReader<Error> {
  public:
-  Reader(std::string_view text, std::string_view origin) : origin_(origin) {
-    try {
-      root_ = toml::parse(text, origin);
-    } catch (const toml::parse_error& e) {
-      throw Error(fmt::format("{}:{}:{}: {}",
-                              origin_,
-                              e.source().begin.line,
-                              e.source().begin.column,
-                              e.description()));
-    }
-  }
-
-  const std::string& origin() const { return origin_; }
-  const toml::table& root() const { return root_; }
+  using TomlReader::TomlReader;
+  using TomlReader::number;
+  using TomlReader::string;
+  using TomlReader::where;
 
   std::string where(const toml::node& n, std::string_view table, std::string_view key) const {
-    return fmt::format("{}:{}:{}: key '{}.{}'",
-                       origin_,
-                       n.source().begin.line,
-                       n.source().begin.column,
-                       table,
-                       key);
+    return where(n, fmt::format("{}.{}", table, key));
   }
 
   const toml::table* table(std::string_view name, bool required) const {
-    const toml::node* n = root_.get(name);
+    const toml::node* n = root().get(name);
     if (n == nullptr) {
-      if (required) throw Error(fmt::format("{}: missing table [{}]", origin_, name));
+      if (required) throw Error(fmt::format("{}: missing table [{}]", origin(), name));
       return nullptr;
     }
     const toml::table* t = n->as_table();
     if (t == nullptr) {
       throw Error(fmt::format("{}:{}:{}: '{}' must be a table [{}]",
-                              origin_,
+                              origin(),
                               n->source().begin.line,
                               n->source().begin.column,
                               name,
@@ -76,12 +63,12 @@ class Reader {
   }
 
   void only_tables(std::initializer_list<std::string_view> allowed) const {
-    for (const auto& [k, n] : root_) {
+    for (const auto& [k, n] : root()) {
       if (std::find(allowed.begin(), allowed.end(), k.str()) != allowed.end()) continue;
       std::string list;
       for (const auto a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
       throw Error(fmt::format("{}:{}:{}: unknown table or key '{}' (expected the tables {})",
-                              origin_,
+                              origin(),
                               n.source().begin.line,
                               n.source().begin.column,
                               k.str(),
@@ -93,20 +80,16 @@ class Reader {
                             std::string_view table,
                             std::string_view key) const {
     const toml::node* n = t.get(key);
-    if (n == nullptr) throw Error(fmt::format("{}: [{}] needs the key '{}'", origin_, table, key));
+    if (n == nullptr) throw Error(fmt::format("{}: [{}] needs the key '{}'", origin(), table, key));
     return *n;
   }
 
   double number(const toml::node& n, std::string_view table, std::string_view key) const {
-    const auto v = n.value<double>();
-    if (!v || !std::isfinite(*v)) throw Error(where(n, table, key) + ": expected a finite number");
-    return *v;
+    return number(n, fmt::format("{}.{}", table, key));
   }
 
   std::string string(const toml::node& n, std::string_view table, std::string_view key) const {
-    const auto v = n.value<std::string>();
-    if (!v) throw Error(where(n, table, key) + ": expected a string");
-    return *v;
+    return string(n, fmt::format("{}.{}", table, key));
   }
 
   Eigen::VectorXd numbers(const toml::node& n, std::string_view table, std::string_view key) const {
@@ -170,10 +153,6 @@ class Reader {
     }
     return M;
   }
-
- private:
-  std::string origin_;
-  toml::table root_;
 };
 
 PlanarArm read_arm(const Reader& r, std::string_view name) {
