@@ -30,13 +30,11 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 namespace detail {
 
-
 MatrixXd selector(Index n, Index block, Index dim) {
   MatrixXd S = MatrixXd::Zero(n, dim);
   S.block(0, block * n, n, n).setIdentity();
   return S;
 }
-
 
 Layout make_layout(const ScaledModel& model,
                    const VectorXd& k,
