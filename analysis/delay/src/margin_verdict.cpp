@@ -1,41 +1,55 @@
-// The margin-form verdict of analysis/delay/margin_verdict.hpp.
+// The verdict of a margin-form SDP (margin_verdict.hpp).
+#include "margin_verdict.hpp"
+
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
-#include <analysis/delay/margin_verdict.hpp>
 #include <sdp/definiteness.hpp>
 
-namespace delaylmi::analysis::delay {
+namespace delaylmi::analysis::delay::detail {
 
-MarginVerdict margin_verdict(const lmi::Problem& problem, const lmi::Result& result,
-                             const std::vector<std::size_t>& margined,
-                             const std::vector<std::size_t>& also_satisfied, double t) {
-  MarginVerdict v;
-  double verified = HUGE_VAL;
-  for (const std::size_t i : margined) {
-    verified = std::min(verified, result.checks.at(i).min_eigenvalue + t);
-  }
-  v.verified = verified;
-  const bool others_ok = std::all_of(also_satisfied.begin(), also_satisfied.end(),
-                                     [&](std::size_t i) { return result.checks.at(i).satisfied; });
-  v.numerically_feasible = others_ok && verified > 0;
-  if (!(verified > 0)) return v;
-  // λmin(E_k − t·I) > −t, i.e. λmin(E_k) > 0, for the exact matrices at the point.
-  sdp::ProofOptions proof;
-  proof.exact_max_order = 40;
-  double margin = HUGE_VAL;
-  for (const std::size_t i : margined) {
-    const lmi::Expr& e = problem.constraints()[i].expr;
-    const sdp::DefinitenessProof pr =
-        sdp::prove_eigenvalue_bound(e.constant(), e.coefficients(), *result.y, -t, true, proof);
-    if (pr.verdict != sdp::Verdict::kProved) return v;
-    // Two steps down: the sum pr.lower_bound + t is rounded.
-    margin = std::min(margin,
-                      std::nextafter(std::nextafter(pr.lower_bound + t, -HUGE_VAL), -HUGE_VAL));
-  }
-  // The proofs imply λmin > 0 even where the rounded sum falls a hair below it.
-  v.proved = margin > 0 ? margin : std::nextafter(0.0, 1.0);
-  return v;
+void MarginProblem::add_margined(const std::string& name, lmi::ConstraintSpec spec) {
+  margined.push_back(p.constraints().size());
+  p.add(name, std::move(spec));
 }
 
-}  // namespace delaylmi::analysis::delay
+void MarginProblem::add_required(const std::string& name, lmi::ConstraintSpec spec) {
+  required.push_back(p.constraints().size());
+  p.add(name, std::move(spec));
+}
+
+MarginVerdict margin_verdict(const MarginProblem& mp, const lmi::Result& r) {
+  MarginVerdict out;
+  if (!r.y) return out;
+  const double t = r.value(mp.t)(0, 0);
+  out.margin = t;
+  double verified = HUGE_VAL;
+  for (const std::size_t i : mp.margined) {
+    verified = std::min(verified, r.checks[i].min_eigenvalue + t);
+  }
+  bool required_ok = true;
+  for (const std::size_t i : mp.required) required_ok = required_ok && r.checks[i].satisfied;
+  out.verified_margin = verified;
+  out.numerically_feasible = required_ok && verified > 0;
+  // The normalisation only scales the point; the strict LMIs alone imply the conclusion.
+  if (verified > 0) {
+    sdp::ProofOptions proof;
+    proof.exact_max_order = 40;
+    double margin = HUGE_VAL;
+    for (const std::size_t i : mp.margined) {
+      const lmi::Expr& e = mp.p.constraints()[i].expr;
+      const sdp::DefinitenessProof pr =
+          sdp::prove_eigenvalue_bound(e.constant(), e.coefficients(), *r.y, -t, true, proof);
+      if (pr.verdict != sdp::Verdict::kProved) return out;
+      margin = std::min(margin,
+                        std::nextafter(std::nextafter(pr.lower_bound + t, -HUGE_VAL), -HUGE_VAL));
+    }
+    // The proofs imply λmin > 0 even where the rounded sum above falls a hair below it.
+    out.proved_margin = margin > 0 ? margin : std::nextafter(0.0, 1.0);
+    out.proved_feasible = true;
+  }
+  return out;
+}
+
+}  // namespace delaylmi::analysis::delay::detail

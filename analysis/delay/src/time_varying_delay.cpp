@@ -8,9 +8,10 @@
 
 #include <fmt/format.h>
 
-#include <analysis/delay/margin_verdict.hpp>
 #include <analysis/delay/time_varying_delay.hpp>
 #include <lmi/expression.hpp>
+
+#include "margin_verdict.hpp"
 
 namespace delaylmi::analysis::delay {
 
@@ -30,14 +31,7 @@ using Eigen::Index;
 using Eigen::MatrixXd;
 using lmi::Expr;
 
-struct Built {
-  lmi::Problem p;
-  lmi::Variable t;
-  std::vector<std::size_t> margined;  // indices of the strict LMIs E − t·I ⪰ 0
-  std::size_t normalisation = 0;
-};
-
-Built build(const LinearDelaySystem& system, const TimeVaryingDelay& range) {
+detail::MarginProblem build(const LinearDelaySystem& system, const TimeVaryingDelay& range) {
   system.validate();
   range.validate();
   if (system.delays.size() != 1) {
@@ -86,7 +80,7 @@ Built build(const LinearDelaySystem& system, const TimeVaryingDelay& range) {
   H = stack(H, e(2) - e(4));
   const Index eta = H.rows();
 
-  Built b{lmi::Problem{}, {}, {}, 0};
+  detail::MarginProblem b;
   lmi::Problem& p = b.p;
   const auto P = p.symmetric(eta, "P");
   const auto S2 = p.symmetric(n, "S2");
@@ -124,15 +118,10 @@ Built build(const LinearDelaySystem& system, const TimeVaryingDelay& range) {
   // Φ(h(t)) is affine in h(t): Φ(h_1) ≺ 0 and Φ(h_2) ≺ 0 give it on the whole range.
   for (const auto& [name, h] : {std::pair{"Phi_at_h_min", h1}, std::pair{"Phi_at_h_max", h2}}) {
     const Expr Phi_h = lmi::He(tr(G(h)) * P * H) + Phi;
-    b.margined.push_back(p.constraints().size());
-    p.add(name, -Phi_h - tI(cols) >= 0.0);
+    b.add_margined(name, -Phi_h - tI(cols) >= 0.0);
   }
-  for (const auto& [name, E] : positive) {
-    b.margined.push_back(p.constraints().size());
-    p.add(name, E - tI(E.rows()) >= 0.0);
-  }
-  b.normalisation = p.constraints().size();
-  p.add("normalisation", trace == 1.0);
+  for (const auto& [name, E] : positive) b.add_margined(name, E - tI(E.rows()) >= 0.0);
+  b.add_required("normalisation", trace == 1.0);
   p.add("t_at_most_1", b.t.expr <= 1.0);
   p.maximize(b.t);
   return b;
@@ -148,7 +137,7 @@ lmi::Problem time_varying_problem(const LinearDelaySystem& system,
 HierarchyTest test_time_varying(const LinearDelaySystem& system, const TimeVaryingDelay& range,
                                 const HierarchyOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
-  const Built b = build(system, range);
+  const detail::MarginProblem b = build(system, range);
   HierarchyTest out;
   out.order = 1;
   out.delay = range.h_max;
@@ -159,15 +148,12 @@ HierarchyTest test_time_varying(const LinearDelaySystem& system, const TimeVaryi
   const lmi::Result r = lmi::solve(b.p, compiled, options.solve);
   out.status = r.status;
   out.message = r.message;
-  if (r.y) {
-    const double t = r.value(b.t)(0, 0);
-    out.margin = t;
-    const MarginVerdict v = margin_verdict(b.p, r, b.margined, {b.normalisation}, t);
-    out.verified_margin = v.verified;
-    out.numerically_feasible = v.numerically_feasible;
-    out.proved_margin = v.proved;
-    out.proved_feasible = v.proved.has_value();
-  }
+  const detail::MarginVerdict v = detail::margin_verdict(b, r);
+  out.margin = v.margin;
+  out.verified_margin = v.verified_margin;
+  out.numerically_feasible = v.numerically_feasible;
+  out.proved_margin = v.proved_margin;
+  out.proved_feasible = v.proved_feasible;
   out.feasible =
       options.decide_on == Evidence::kProved ? out.proved_feasible : out.numerically_feasible;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
