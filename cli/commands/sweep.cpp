@@ -16,6 +16,7 @@
 #include "commands/commands.hpp"
 #include "commands/json_file.hpp"
 #include "commands/run_command.hpp"
+#include "commands/sweep_plot.hpp"
 
 namespace delaylmi::cli {
 namespace {
@@ -26,6 +27,8 @@ struct SweepOptions {
   std::string out;
   std::string json;
   std::size_t limit = 0;
+  std::string plot;
+  std::string plot_data;
   bool quiet = false;
 };
 
@@ -54,7 +57,14 @@ nlohmann::json point_json(const sweep::SweepSpec& spec, const sweep::PointResult
 void print_table(const sweep::SweepSpec& spec, const sweep::RunSummary& s) {
   const auto columns = sweep::value_columns(spec.command);
   std::string head = fmt::format("{:>6}", "point");
-  for (const auto& a : spec.axes) head += fmt::format(" {:>14}", a.key.substr(a.key.rfind('.') + 1));
+  for (const auto& a : spec.axes) {
+    std::string name;  // the last part of each key: "K_m=K_s"
+    for (const std::string& k : a.keys) {
+      if (!name.empty()) name += '=';
+      name.append(k, k.rfind('.') + 1);
+    }
+    head += fmt::format(" {:>14}", name);
+  }
   head += fmt::format(" {:>13} {:>11} {:>13}", columns[0], "certificate", columns[1]);
   fmt::print("{}\n", head);
   for (const auto& r : s.points) {
@@ -74,6 +84,7 @@ void print_table(const sweep::SweepSpec& spec, const sweep::RunSummary& s) {
 
 int run(const SweepOptions& o, nlohmann::json& j) {
   const sweep::SweepSpec spec = sweep::load_sweep(o.file);
+  if (!o.plot.empty()) check_plottable(spec);
   // One OpenBLAS thread per worker: the workers are the parallelism.
   if (const std::string why = set_blas_threads(1); !why.empty()) {
     throw std::invalid_argument("sweep: " + why);
@@ -124,11 +135,28 @@ int run(const SweepOptions& o, nlohmann::json& j) {
     fmt::print("{} points in {:.1f} s ({} with invalid data or failed){}\n", s.computed, s.seconds,
                bad, o.out.empty() ? "" : fmt::format("; results in {}", o.out));
   }
+  int code = kExitOk;
+  if (!o.plot.empty()) {  // every known point: the file's and this run's
+    const SweepPlot p = plot_sweep(spec, s.points, o.plot, o.plot_data);
+    if (p.result.outcome != PlotOutcome::kWritten) {
+      fmt::print(stderr, "error: sweep --plot {}: {}\n", o.plot, p.result.message);
+      code = kExitFailure;
+    } else {
+      if (!o.json.empty()) j["plot"] = p.terminal.output.string();
+      if (!o.quiet) {
+        fmt::print("plot written to {}{}{}\n", p.terminal.output.string(),
+                   p.terminal.note.empty() ? "" : " (" + p.terminal.note + ")",
+                   p.result.data_dir.empty()
+                       ? std::string()
+                       : fmt::format(" (data and plot.gp in {})", p.result.data_dir.string()));
+      }
+    }
+  }
   if (!o.json.empty()) {
     j["command"] = std::string(sweep::to_string(spec.command));
     j["file"] = o.file;
     nlohmann::json axes = nlohmann::json::array();
-    for (const auto& a : spec.axes) axes.push_back({{"key", a.key}, {"values", a.values}});
+    for (const auto& a : spec.axes) axes.push_back({{"key", a.key}, {"keys", a.keys}, {"values", a.values}});
     j["axes"] = axes;
     j["total_points"] = spec.num_points();
     j["computed"] = s.computed;
@@ -138,7 +166,7 @@ int run(const SweepOptions& o, nlohmann::json& j) {
     for (const auto& r : s.points) points.push_back(point_json(spec, r));
     j["points"] = points;
   }
-  return kExitOk;
+  return code;
 }
 
 }  // namespace
@@ -156,6 +184,10 @@ void register_sweep(CLI::App& app) {
   cmd->add_option("--limit", o->limit, "Compute at most this many points in this run")
       ->check(CLI::PositiveNumber);
   add_json_option(cmd, o->json, "every point of the sweep");
+  cmd->add_option("--plot", o->plot,
+                  "Plot the headline number of every known point to this .png or .svg (gnuplot): "
+                  "a heat map over two axes, a line over one");
+  add_plot_data_option(cmd, o->plot_data)->needs(cmd->get_option("--plot"));
   cmd->add_flag("--quiet", o->quiet, "Print nothing but errors (and --json -)");
   cmd->callback([o] { run_command("sweep", o->json, [o](nlohmann::json& j) { return run(*o, j); }); });
 }

@@ -91,6 +91,14 @@ std::vector<std::string> value_columns(Command c) {
   return {};
 }
 
+Headline headline(Command c) {
+  switch (c) {
+    case Command::kTeleopMaxDelay: return {0, "max delay [s]"};
+    case Command::kTeleopDoa: return {0, "delta_max"};
+  }
+  return {};
+}
+
 PointResult evaluate_point(const SweepSpec& spec, std::size_t index) {
   const auto t0 = std::chrono::steady_clock::now();
   PointResult r;

@@ -116,6 +116,84 @@ toml::table parse_toml(std::string_view text, std::string_view origin) {
   }
 }
 
+/// The keys an axis sets: `key = "a.b"` or `keys = ["a.b", "c.d"]` (each a number of the
+/// file, none set by an earlier axis or twice).
+std::vector<std::string> axis_keys(std::string_view origin, toml::table& root, const toml::table& t,
+                                   const toml::node& a, const std::vector<Axis>& earlier) {
+  const toml::node* key = t.get("key");
+  const toml::node* keys = t.get("keys");
+  if ((key == nullptr) == (keys == nullptr)) {
+    fail(origin, a, "sweep.axis: needs key = \"table.name\" or keys = [\"table.a\", \"table.b\"] "
+                    "(one of them)");
+  }
+  std::vector<std::pair<std::string, const toml::node*>> named;
+  if (key != nullptr) {
+    if (!key->is_string()) fail(origin, *key, "sweep.axis.key: expected a string");
+    named.emplace_back(*key->value<std::string>(), key);
+  } else {
+    const toml::array* list = keys->as_array();
+    if (list == nullptr || list->empty()) {
+      fail(origin, *keys, "sweep.axis.keys: expected a non-empty list of strings");
+    }
+    for (const toml::node& k : *list) {
+      if (!k.is_string()) fail(origin, k, "sweep.axis.keys: expected a string");
+      named.emplace_back(*k.value<std::string>(), &k);
+    }
+  }
+  std::vector<std::string> out;
+  for (const auto& [name, node] : named) {
+    if (name.rfind("sweep.", 0) == 0 || find_number(root, name).second == nullptr) {
+      fail(origin, *node, fmt::format("sweep.axis: '{}' names no number of the problem file", name));
+    }
+    bool twice = std::find(out.begin(), out.end(), name) != out.end();
+    for (const Axis& other : earlier) {
+      twice = twice || std::find(other.keys.begin(), other.keys.end(), name) != other.keys.end();
+    }
+    if (twice) fail(origin, *node, fmt::format("sweep.axis: '{}' is set twice", name));
+    out.push_back(name);
+  }
+  return out;
+}
+
+Axis parse_axis(std::string_view origin, toml::table& root, const toml::node& a,
+                const std::vector<Axis>& earlier) {
+  const toml::table* t = a.as_table();
+  if (t == nullptr) fail(origin, a, "sweep.axis: expected [[sweep.axis]] tables");
+  for (const auto& [k, node] : *t) {
+    if (k.str() != "key" && k.str() != "keys" && k.str() != "values") {
+      fail(origin, node, fmt::format("unknown key 'sweep.axis.{}' (key, keys, values)", k.str()));
+    }
+  }
+  const toml::node* values = t->get("values");
+  if (values == nullptr) fail(origin, a, "sweep.axis: needs values");
+  Axis axis;
+  axis.keys = axis_keys(origin, root, *t, a, earlier);
+  for (std::size_t i = 0; i < axis.keys.size(); ++i) {
+    axis.key += (i > 0 ? " = " : "") + axis.keys[i];
+  }
+  axis.values = axis_values(origin, *values);
+  return axis;
+}
+
+/// mark = [[x, y], ...]: points with one finite coordinate per axis.
+std::vector<std::vector<double>> parse_marks(std::string_view origin, const toml::node& n,
+                                             std::size_t axes) {
+  const toml::array* list = n.as_array();
+  if (list == nullptr) fail(origin, n, "sweep.mark: expected a list of points, [[x, y], ...]");
+  std::vector<std::vector<double>> marks;
+  for (const toml::node& p : *list) {
+    const toml::array* c = p.as_array();
+    if (c == nullptr || c->size() != axes) {
+      fail(origin, p, fmt::format("sweep.mark: each point needs {} coordinate{} (one per axis)",
+                                  axes, axes == 1 ? "" : "s"));
+    }
+    std::vector<double> point;
+    for (const toml::node& x : *c) point.push_back(finite_number(origin, x, "sweep.mark"));
+    marks.push_back(std::move(point));
+  }
+  return marks;
+}
+
 }  // namespace
 
 std::string_view to_string(Command c) {
@@ -153,10 +231,11 @@ SweepSpec parse_sweep(std::string_view toml_text, std::string_view origin) {
   }
   const toml::table& s = *sweep_node->as_table();
   for (const auto& [k, node] : s) {
-    static constexpr std::string_view kKeys[] = {"command", "axis", "tol", "delay", "verdict"};
+    static constexpr std::string_view kKeys[] = {"command", "axis", "tol", "delay", "verdict",
+                                                 "mark"};
     if (std::find(std::begin(kKeys), std::end(kKeys), k.str()) == std::end(kKeys)) {
       fail(origin, node, fmt::format("unknown key 'sweep.{}' (the keys of [sweep] are command, "
-                                     "axis, tol, delay, verdict)", k.str()));
+                                     "axis, tol, delay, verdict, mark)", k.str()));
     }
   }
   const toml::node* command = s.get("command");
@@ -197,34 +276,14 @@ SweepSpec parse_sweep(std::string_view toml_text, std::string_view origin) {
   }
   std::size_t points = 1;
   for (const toml::node& a : *list) {
-    const toml::table* t = a.as_table();
-    if (t == nullptr) fail(origin, a, "sweep.axis: expected [[sweep.axis]] tables");
-    for (const auto& [k, node] : *t) {
-      if (k.str() != "key" && k.str() != "values") {
-        fail(origin, node, fmt::format("unknown key 'sweep.axis.{}' (key, values)", k.str()));
-      }
-    }
-    const toml::node* key = t->get("key");
-    const toml::node* values = t->get("values");
-    if (key == nullptr || !key->is_string() || values == nullptr) {
-      fail(origin, a, "sweep.axis: needs key = \"table.name\" and values");
-    }
-    Axis axis;
-    axis.key = *key->value<std::string>();
-    if (axis.key.rfind("sweep.", 0) == 0 || find_number(root, axis.key).second == nullptr) {
-      fail(origin, *key, fmt::format("sweep.axis.key: '{}' names no number of the problem file",
-                                     axis.key));
-    }
-    for (const Axis& other : spec.axes) {
-      if (other.key == axis.key) fail(origin, *key, fmt::format("sweep.axis.key: '{}' twice", axis.key));
-    }
-    axis.values = axis_values(origin, *values);
+    Axis axis = parse_axis(origin, root, a, spec.axes);
     points *= axis.values.size();
     if (points > kMaxPoints) {
       fail(origin, a, fmt::format("the sweep has more than {} points", kMaxPoints));
     }
     spec.axes.push_back(std::move(axis));
   }
+  if (const toml::node* m = s.get("mark")) spec.marks = parse_marks(origin, *m, spec.axes.size());
   root.erase("sweep");
   std::ostringstream text;
   text << root;
@@ -247,14 +306,16 @@ SweepSpec load_sweep(const std::filesystem::path& path) {
 std::string point_problem_text(const SweepSpec& spec, const std::vector<double>& coordinates) {
   toml::table root = parse_toml(spec.base_text, spec.origin);
   for (std::size_t a = 0; a < spec.axes.size(); ++a) {
-    auto [table, leaf] = find_number(root, spec.axes[a].key);
-    const std::string last = split_key(spec.axes[a].key).back();
-    const double v = coordinates[a];
-    // An integer key keeps an integer where the value is one (orders, counts).
-    if (leaf->is_integer() && v == std::round(v) && std::abs(v) < 9e15) {
-      table->insert_or_assign(last, static_cast<std::int64_t>(v));
-    } else {
-      table->insert_or_assign(last, v);
+    for (const std::string& key : spec.axes[a].keys) {
+      auto [table, leaf] = find_number(root, key);
+      const std::string last = split_key(key).back();
+      const double v = coordinates[a];
+      // An integer key keeps an integer where the value is one (orders, counts).
+      if (leaf->is_integer() && v == std::round(v) && std::abs(v) < 9e15) {
+        table->insert_or_assign(last, static_cast<std::int64_t>(v));
+      } else {
+        table->insert_or_assign(last, v);
+      }
     }
   }
   std::ostringstream text;

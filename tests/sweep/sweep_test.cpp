@@ -121,6 +121,55 @@ TEST(SweepSpec, RejectsBadTablesNamingThePlace) {
   EXPECT_NE(message_of(axis("controller.K_m", "[]")).find("t.toml:"), std::string::npos);
 }
 
+TEST(SweepSpec, AnAxisOfSeveralKeysSetsThemAllAndMarksArePoints) {
+  const sweep::SweepSpec s = sweep::parse_sweep(paper_with(R"([sweep]
+command = "teleop max-delay"
+mark = [[0.3, 3.0], [0.2, 2.5]]
+[[sweep.axis]]
+keys = ["controller.K_m", "controller.K_s"]
+values = [0.2, 0.4]
+[[sweep.axis]]
+key = "controller.alpha_m"
+values = [2.5, 3.0]
+)"),
+                                               "t.toml");
+  ASSERT_EQ(s.axes.size(), 2U);
+  EXPECT_EQ(s.axes[0].key, "controller.K_m = controller.K_s");
+  EXPECT_EQ(s.axes[0].keys, (std::vector<std::string>{"controller.K_m", "controller.K_s"}));
+  EXPECT_EQ(s.axes[1].keys, (std::vector<std::string>{"controller.alpha_m"}));
+  EXPECT_EQ(s.marks, (std::vector<std::vector<double>>{{0.3, 3.0}, {0.2, 2.5}}));
+  const tp::TeleoperationProblem p =
+      tp::parse_teleoperation(sweep::point_problem_text(s, s.coordinates(3)), "point");
+  EXPECT_EQ(p.K_m(0, 0), 0.4);
+  EXPECT_EQ(p.K_s(1, 1), 0.4);
+  EXPECT_EQ(p.alpha_m(0, 0), 3.0);
+  EXPECT_EQ(p.alpha_s, tp::paper_teleoperation().alpha_s);  // not an axis key
+  EXPECT_EQ(sweep::headline(s.command).column, 0U);
+  EXPECT_EQ(sweep::value_columns(s.command)[sweep::headline(s.command).column], "max_delay");
+
+  const auto sweep_with = [](const std::string& table) {
+    return paper_with("[sweep]\ncommand = \"teleop doa\"\n" + table);
+  };
+  const std::string k_axis = "[[sweep.axis]]\nkeys = [\"controller.K_m\", \"controller.K_s\"]\n"
+                             "values = [0.3]\n";
+  EXPECT_NE(message_of(sweep_with("[[sweep.axis]]\nkey = \"controller.K_m\"\nkeys = "
+                                  "[\"controller.K_s\"]\nvalues = [0.3]\n"))
+                .find("one of them"),
+            std::string::npos);
+  EXPECT_NE(message_of(sweep_with("[[sweep.axis]]\nkeys = []\nvalues = [0.3]\n")).find("non-empty"),
+            std::string::npos);
+  EXPECT_NE(message_of(sweep_with("[[sweep.axis]]\nkeys = [\"controller.K_m\", \"controller.K_q\"]"
+                                  "\nvalues = [0.3]\n"))
+                .find("'controller.K_q' names no number"),
+            std::string::npos);
+  EXPECT_NE(message_of(sweep_with(k_axis + "[[sweep.axis]]\nkey = \"controller.K_s\"\nvalues = [0.3]\n"))
+                .find("'controller.K_s' is set twice"),
+            std::string::npos);
+  EXPECT_NE(message_of(sweep_with("mark = [[0.3, 3.0]]\n" + k_axis)).find("1 coordinate"),
+            std::string::npos);
+  EXPECT_NE(message_of(sweep_with("mark = [0.3]\n" + k_axis)).find("sweep.mark"), std::string::npos);
+}
+
 std::filesystem::path temp_path(const std::string& name) {
   const auto dir = std::filesystem::temp_directory_path() /
                    ("delaylmi_sweep_test_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()));

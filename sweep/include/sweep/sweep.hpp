@@ -9,8 +9,10 @@
 ///     tol = 1e-4                          # max-delay: bisection tolerance [s]
 ///     delay = 1.3997                      # doa: the delay [s]
 ///     verdict = "proved"                  # or "numeric": what decides a delay
+///     mark = [[0.3, 3.0]]                 # points marked on a plot (one value per axis)
 ///     [[sweep.axis]]
-///     key = "controller.K_m"              # a dotted key of the file (a number)
+///     key = "controller.K_m"              # a dotted key of the file (a number), or
+///     # keys = ["controller.K_m", "controller.K_s"]   # several keys set to the same value
 ///     values = { linspace = [0.1, 1.0, 20] }   # or logspace = [a, b, n], or a list
 ///
 /// Each point is the command's normal analysis of the file with the axis keys set; a point
@@ -31,7 +33,10 @@ enum class Command { kTeleopMaxDelay, kTeleopDoa };
 [[nodiscard]] std::string_view to_string(Command c);
 
 struct Axis {
-  std::string key;  // dotted key of the problem file, e.g. "controller.K_m"
+  /// The axis' name (its CSV column): the dotted key, e.g. "controller.K_m", or for an axis
+  /// that sets several keys to one value (`keys = [...]`) those keys joined by " = ".
+  std::string key;
+  std::vector<std::string> keys;  // the dotted keys of the problem file the axis sets
   std::vector<double> values;
 };
 
@@ -41,6 +46,8 @@ struct SweepSpec {
   double tolerance = 1e-4;       // teleop max-delay: on the reported delay [s]
   double delay = 1.3997;         // teleop doa: the delay [s]
   bool numeric_verdict = false;  // verdict = "numeric"
+  /// Points to mark on a plot (`mark = [[x, y], ...]`): one coordinate per axis each.
+  std::vector<std::vector<double>> marks;
   std::string base_text;         // the problem file without its [sweep] table
   std::string origin;            // where it came from (messages)
   [[nodiscard]] std::size_t num_points() const;
@@ -82,6 +89,14 @@ struct PointResult {
 /// max_delay, max_delay_proved, max_delay_numeric, infeasible_above, margin_at_bound,
 /// proved_margin; teleop doa delta_max, delta_max_proved, omega_bar.
 [[nodiscard]] std::vector<std::string> value_columns(Command c);
+
+/// The headline number of a command (what a map shows): the index in value_columns and its
+/// label with its unit, e.g. {0, "max delay [s]"}.
+struct Headline {
+  std::size_t column = 0;
+  std::string label;
+};
+[[nodiscard]] Headline headline(Command c);
 
 /// The command's analysis at one point (never throws for bad data: status and error say it).
 [[nodiscard]] PointResult evaluate_point(const SweepSpec& spec, std::size_t index);
