@@ -119,7 +119,9 @@ TEST_F(SweepCliTest, PlotsTheMapOfEveryPointOfTheResumedFile) {
                        data.string() + "'");
   const bool gnuplot = std::system("command -v gnuplot > /dev/null 2>&1") == 0;
   ASSERT_EQ(code, gnuplot ? 0 : 1) << read(dir_ / "stderr");
-  if (gnuplot) EXPECT_GT(fs::file_size(png), 0U);
+  if (gnuplot) {
+    EXPECT_GT(fs::file_size(png), 0U);
+  }
   const nlohmann::json j = nlohmann::json::parse(read(json));
   ASSERT_EQ(j["computed"], 1);  // point 3 now, points 0–2 from the file: all four on the map
   ASSERT_EQ(j["points"].size(), 4U);
