@@ -45,6 +45,10 @@ struct Grid {
   std::vector<std::optional<double>> value;
   bool any_value = false;
   bool any_missing = false;
+  double low = 0, high = 0;  // the smallest and largest value (when any_value)
+  /// A logarithmic colour scale: every value > 0 and more than a decade between them (a max
+  /// delay grows like 1/K: on a linear scale the small gains would take all the colours).
+  [[nodiscard]] bool log_scale() const { return any_value && low > 0 && high > 10 * low; }
 };
 
 Grid grid_of(const sweep::SweepSpec& spec, const std::vector<sweep::PointResult>& points) {
@@ -56,10 +60,29 @@ Grid grid_of(const sweep::SweepSpec& spec, const std::vector<sweep::PointResult>
     if (r.index >= spec.num_points()) continue;
     g.known[r.index] = true;
     if (r.status == sweep::PointStatus::kOk && column < r.values.size()) g.value[r.index] = r.values[column];
-    g.any_value = g.any_value || g.value[r.index].has_value();
+    if (const auto& v = g.value[r.index]) {
+      g.low = g.any_value ? std::min(g.low, *v) : *v;
+      g.high = g.any_value ? std::max(g.high, *v) : *v;
+      g.any_value = true;
+    }
     g.any_missing = g.any_missing || !g.value[r.index];
   }
   return g;
+}
+
+/// The tics 1, 2, 5 × 10^k between the smallest and the largest value, as a gnuplot list
+/// (gnuplot's own logarithmic tics are the decades only).
+std::string log_tics(const Grid& g) {
+  std::string list;
+  for (int k = static_cast<int>(std::floor(std::log10(g.low))); k <= std::ceil(std::log10(g.high)); ++k) {
+    for (const double m : {1.0, 2.0, 5.0}) {
+      const double t = m * std::pow(10.0, k);
+      if (t < g.low || t > g.high) continue;
+      if (!list.empty()) list += ", ";
+      list += fmt::format("{:g}", t);
+    }
+  }
+  return "(" + list + ")";
 }
 
 std::string title(const sweep::SweepSpec& spec, const Grid& g) {
@@ -114,6 +137,7 @@ PlotResult plot_map(const sweep::SweepSpec& spec, const Grid& g, const PlotTermi
             quote(spec.axes[1].key), quote(sweep::headline(spec.command).label), number(x0),
             number(x1), number(y0), number(y1));
         if (!g.any_value) s += "set cbrange [0:1]\n";
+        if (g.log_scale()) s += "set logscale cb\nset cbtics " + log_tics(g) + "\n";
         std::vector<std::string> parts;
         if (g.any_value) {
           parts.push_back(fmt::format("{} using 1:2:3:4:5:6:7 with boxxyerror fc palette notitle",
@@ -172,6 +196,7 @@ PlotResult plot_line(const sweep::SweepSpec& spec, const Grid& g, const PlotTerm
                            number(m[0]));
         }
         if (!g.any_value) s += "set yrange [0:1]\n";
+        if (g.log_scale()) s += "set logscale y\nset ytics " + log_tics(g) + "\n";
         std::vector<std::string> parts;
         if (g.any_value) {
           parts.push_back(fmt::format("{} using 1:2 with linespoints pt 7 title {}",
@@ -179,9 +204,10 @@ PlotResult plot_line(const sweep::SweepSpec& spec, const Grid& g, const PlotTerm
                                       quote(sweep::headline(spec.command).label)));
         }
         if (g.any_missing) {
+          // At the bottom of the plot: 0, or the smallest value on a logarithmic scale.
           parts.push_back(fmt::format(
-              "{} using 1:(0) with points pt 2 ps 1.5 lc rgb 'gray40' title 'no certificate or error'",
-              gnuplot_path(dir / "missing.dat")));
+              "{} using 1:({}) with points pt 2 ps 1.5 lc rgb 'gray40' title 'no certificate or error'",
+              gnuplot_path(dir / "missing.dat"), number(g.log_scale() ? g.low : std::min(0.0, g.low))));
         }
         if (parts.empty()) parts.emplace_back("NaN notitle");
         s += "plot ";
