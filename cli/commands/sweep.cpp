@@ -173,7 +173,7 @@ int run(const SweepOptions& o, nlohmann::json& j) {
 
 void register_sweep(CLI::App& app) {
   auto* cmd = app.add_subcommand(
-      "sweep", "One analysis (teleop max-delay, teleop doa) over a grid of problem-file values");
+      "sweep", "One analysis (teleop max-delay, teleop doa, delay) over a grid of problem-file values");
   auto o = std::make_shared<SweepOptions>();
   cmd->add_option("file", o->file, "Problem file with a [sweep] table (docs/sweep.md)")->required();
   cmd->add_option("--jobs", o->jobs, "Worker threads (default: the CPUs this process may use)")

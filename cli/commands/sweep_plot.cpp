@@ -103,7 +103,8 @@ PlotResult plot_map(const sweep::SweepSpec& spec, const Grid& g, const PlotTermi
   const std::vector<double>& xs = spec.axes[0].values;
   const std::vector<double>& ys = spec.axes[1].values;
   const auto cells = [&](std::ostream& out, bool missing_only) {
-    out << "# x y x_low x_high y_low y_high value (NaN: none)\n";
+    out << (missing_only ? "# x y x_low x_high y_low y_high (points without a value)\n"
+                         : "# x y x_low x_high y_low y_high value (NaN: none)\n");
     for (std::size_t i = 0; i < xs.size(); ++i) {
       for (std::size_t j = 0; j < ys.size(); ++j) {
         const std::size_t k = i * ys.size() + j;
@@ -178,6 +179,7 @@ PlotResult plot_line(const sweep::SweepSpec& spec, const Grid& g, const PlotTerm
          }
        }},
       {"missing.dat", [&](std::ostream& out) {
+         out << "# x (points without a value)\n";
          for (std::size_t i = 0; i < xs.size(); ++i) {
            if (g.known[i] && !g.value[i]) out << number(xs[i]) << '\n';
          }

@@ -9,7 +9,9 @@
 
 #include <fmt/format.h>
 
+#include <analysis/delay/delay_system_analysis.hpp>
 #include <analysis/delay/teleoperation_lk.hpp>
+#include <problems/delay_system/delay_system_problem.hpp>
 #include <problems/teleoperation/lmi_data.hpp>
 #include <problems/teleoperation/teleoperation_problem.hpp>
 
@@ -18,6 +20,7 @@ namespace {
 
 namespace dl = analysis::delay;
 namespace tp = problems::teleoperation;
+namespace ds = problems::delay_system;
 
 /// The options `delaylmi teleop` uses for a file with its defaults: the improved lemma, the
 /// file's delay convention, ε = 0 with the margin on X1, X2, LMI (9) on, the in-house solver.
@@ -63,6 +66,40 @@ void doa_point(const SweepSpec& spec, const tp::TeleoperationProblem& problem, P
   if (!d.certified) r.error = d.message;
 }
 
+/// `delaylmi delay` with the file's orders, start delay and tolerance (the power-law search):
+/// the certified range of the highest order, with the exact delay margin beside it.
+void delay_point(const std::string& text, const std::string& origin, PointResult& r) {
+  const ds::DelaySystemProblem problem = ds::parse_delay_system(text, origin);
+  dl::DelaySystemOptions o;
+  o.orders = problem.orders;
+  o.search.start_delay = problem.start_delay;
+  o.search.tolerance = problem.tolerance;
+  const dl::DelaySystemReport report = dl::analyse_delay_system(problem.system, o);
+  r.sdps = report.delay_independent_lmi ? 1 : 0;
+  const dl::HierarchyRow* top = nullptr;
+  for (const dl::HierarchyRow& row : report.rows) {
+    r.sdps += row.bound.sdps;
+    if (top == nullptr || row.bound.order > top->bound.order) top = &row;
+  }
+  r.values[3] = report.exact.delay_margin;
+  if (top == nullptr) return;
+  const dl::HierarchyBound& b = top->bound;
+  r.values[2] = static_cast<double>(b.order);
+  if (b.certified_at_start) {
+    r.values[0] = b.upper.certified;
+    if (b.lower) r.values[1] = b.lower->certified;
+    r.values[4] = top->gap_percent;
+  }
+  const dl::HierarchyTest& t = b.upper.at_certified;
+  r.certificate = !b.certified_at_start || !b.upper.certified ? "none"
+                  : t.proved_feasible                         ? "proved"
+                  : t.numerically_feasible                    ? "numeric"
+                                                              : "none";
+  if (r.certificate == "none") {
+    r.error = b.message.empty() ? fmt::format("order {}: no delay certified", b.order) : b.message;
+  }
+}
+
 }  // namespace
 
 std::string_view to_string(PointStatus s) {
@@ -87,6 +124,8 @@ std::vector<std::string> value_columns(Command c) {
       return {"max_delay", "max_delay_proved", "max_delay_numeric", "infeasible_above",
               "margin_at_bound", "proved_margin"};
     case Command::kTeleopDoa: return {"delta_max", "delta_max_proved", "omega_bar"};
+    case Command::kDelay:
+      return {"max_delay", "min_delay", "order", "exact_delay_margin", "gap_percent"};
   }
   return {};
 }
@@ -95,6 +134,7 @@ Headline headline(Command c) {
   switch (c) {
     case Command::kTeleopMaxDelay: return {0, "max delay [s]"};
     case Command::kTeleopDoa: return {0, "delta_max"};
+    case Command::kDelay: return {0, "certified max delay (highest order)"};
   }
   return {};
 }
@@ -107,11 +147,16 @@ PointResult evaluate_point(const SweepSpec& spec, std::size_t index) {
   r.values.assign(value_columns(spec.command).size(), std::nullopt);
   try {
     const std::string text = point_problem_text(spec, r.coordinates);
-    const tp::TeleoperationProblem problem =
-        tp::parse_teleoperation(text, fmt::format("{} (point {})", spec.origin, index));
-    switch (spec.command) {
-      case Command::kTeleopMaxDelay: max_delay_point(spec, problem, r); break;
-      case Command::kTeleopDoa: doa_point(spec, problem, r); break;
+    const std::string origin = fmt::format("{} (point {})", spec.origin, index);
+    if (spec.command == Command::kDelay) {
+      delay_point(text, origin, r);
+    } else {
+      const tp::TeleoperationProblem problem = tp::parse_teleoperation(text, origin);
+      if (spec.command == Command::kTeleopMaxDelay) {
+        max_delay_point(spec, problem, r);
+      } else {
+        doa_point(spec, problem, r);
+      }
     }
   } catch (const std::invalid_argument& e) {
     r.status = PointStatus::kInvalidInput;

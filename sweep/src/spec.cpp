@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -93,18 +94,88 @@ std::vector<std::string> split_key(std::string_view key) {
   return parts;
 }
 
-/// The number node a dotted key names in `root`, with its table; nullptr if there is none.
-std::pair<toml::table*, toml::node*> find_number(toml::table& root, std::string_view key) {
+/// One part of a dotted key: a name and the array indices after it ("A[1][0]").
+struct KeyPart {
+  std::string name;
+  std::vector<std::size_t> indices;
+};
+
+std::optional<KeyPart> key_part(const std::string& part) {
+  KeyPart k;
+  const std::size_t bracket = part.find('[');
+  k.name = part.substr(0, bracket);
+  if (k.name.empty()) return std::nullopt;
+  std::size_t i = bracket;
+  while (i != std::string::npos && i < part.size()) {
+    const std::size_t close = part.find(']', i);
+    if (part[i] != '[' || close == std::string::npos || close == i + 1) return std::nullopt;
+    std::size_t index = 0;
+    for (std::size_t c = i + 1; c < close; ++c) {
+      if (part[c] < '0' || part[c] > '9' || index > 1'000'000) return std::nullopt;
+      index = 10 * index + static_cast<std::size_t>(part[c] - '0');
+    }
+    k.indices.push_back(index);
+    i = close + 1;
+  }
+  return k;
+}
+
+/// Where a number of the file is: under `name` of `table`, or at `position` of `array`.
+struct NumberSlot {
+  toml::table* table = nullptr;
+  std::string name;
+  toml::array* array = nullptr;
+  std::size_t position = 0;
+  toml::node* leaf = nullptr;  // nullptr: the key names no number
+};
+
+/// The number a dotted key names in `root`: "controller.K_m", or with array indices
+/// "system.A[1][0]" (row 1, column 0) and "system.delay[0].nominal".
+NumberSlot find_number(toml::table& root, std::string_view key) {
   const std::vector<std::string> parts = split_key(key);
   toml::table* t = &root;
-  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
-    toml::node* n = t->get(parts[i]);
-    if (n == nullptr || !n->is_table()) return {nullptr, nullptr};
+  for (std::size_t p = 0; p < parts.size(); ++p) {
+    const std::optional<KeyPart> part = key_part(parts[p]);
+    if (!part) return {};
+    NumberSlot slot;
+    slot.table = t;
+    slot.name = part->name;
+    toml::node* n = t->get(part->name);
+    for (const std::size_t i : part->indices) {
+      toml::array* a = n != nullptr ? n->as_array() : nullptr;
+      if (a == nullptr || i >= a->size()) return {};
+      slot.table = nullptr;
+      slot.array = a;
+      slot.position = i;
+      n = a->get(i);
+    }
+    if (n == nullptr) return {};
+    if (p + 1 == parts.size()) {
+      if (!n->is_number()) return {};
+      slot.leaf = n;
+      return slot;
+    }
     t = n->as_table();
+    if (t == nullptr) return {};
   }
-  toml::node* leaf = t->get(parts.back());
-  if (leaf == nullptr || !leaf->is_number()) return {nullptr, nullptr};
-  return {t, leaf};
+  return {};
+}
+
+/// Sets the number at `slot`; an integer stays an integer where the value is one (orders).
+void set_number(const NumberSlot& slot, double v) {
+  const bool integer = slot.leaf->is_integer() && v == std::round(v) && std::abs(v) < 9e15;
+  if (slot.array != nullptr) {
+    const auto at = slot.array->cbegin() + static_cast<std::ptrdiff_t>(slot.position);
+    if (integer) {
+      slot.array->replace(at, static_cast<std::int64_t>(v));
+    } else {
+      slot.array->replace(at, v);
+    }
+  } else if (integer) {
+    slot.table->insert_or_assign(slot.name, static_cast<std::int64_t>(v));
+  } else {
+    slot.table->insert_or_assign(slot.name, v);
+  }
 }
 
 toml::table parse_toml(std::string_view text, std::string_view origin) {
@@ -142,7 +213,7 @@ std::vector<std::string> axis_keys(std::string_view origin, toml::table& root, c
   }
   std::vector<std::string> out;
   for (const auto& [name, node] : named) {
-    if (name.rfind("sweep.", 0) == 0 || find_number(root, name).second == nullptr) {
+    if (name.rfind("sweep.", 0) == 0 || find_number(root, name).leaf == nullptr) {
       fail(origin, *node, fmt::format("sweep.axis: '{}' names no number of the problem file", name));
     }
     bool twice = std::find(out.begin(), out.end(), name) != out.end();
@@ -200,6 +271,7 @@ std::string_view to_string(Command c) {
   switch (c) {
     case Command::kTeleopMaxDelay: return "teleop max-delay";
     case Command::kTeleopDoa: return "teleop doa";
+    case Command::kDelay: return "delay";
   }
   return "?";
 }
@@ -240,16 +312,19 @@ SweepSpec parse_sweep(std::string_view toml_text, std::string_view origin) {
   }
   const toml::node* command = s.get("command");
   if (command == nullptr) {
-    throw std::invalid_argument(fmt::format("{}: [sweep] needs command = \"teleop max-delay\" "
-                                            "or \"teleop doa\"", origin));
+    throw std::invalid_argument(fmt::format("{}: [sweep] needs command = \"teleop max-delay\", "
+                                            "\"teleop doa\" or \"delay\"", origin));
   }
   const std::optional<std::string> name = command->value<std::string>();
   if (name == "teleop max-delay") {
     spec.command = Command::kTeleopMaxDelay;
   } else if (name == "teleop doa") {
     spec.command = Command::kTeleopDoa;
+  } else if (name == "delay") {
+    spec.command = Command::kDelay;
   } else {
-    fail(origin, *command, "sweep.command: expected \"teleop max-delay\" or \"teleop doa\"");
+    fail(origin, *command,
+         "sweep.command: expected \"teleop max-delay\", \"teleop doa\" or \"delay\"");
   }
   if (const toml::node* t = s.get("tol")) {
     spec.tolerance = finite_number(origin, *t, "sweep.tol");
@@ -267,6 +342,7 @@ SweepSpec parse_sweep(std::string_view toml_text, std::string_view origin) {
       fail(origin, *v, "sweep.verdict: expected \"proved\" or \"numeric\"");
     }
     spec.numeric_verdict = verdict == "numeric";
+    if (spec.command == Command::kDelay) fail(origin, *v, "sweep.verdict: only for the teleop commands");
   }
   const toml::node* axes = s.get("axis");
   const toml::array* list = axes != nullptr ? axes->as_array() : nullptr;
@@ -306,17 +382,7 @@ SweepSpec load_sweep(const std::filesystem::path& path) {
 std::string point_problem_text(const SweepSpec& spec, const std::vector<double>& coordinates) {
   toml::table root = parse_toml(spec.base_text, spec.origin);
   for (std::size_t a = 0; a < spec.axes.size(); ++a) {
-    for (const std::string& key : spec.axes[a].keys) {
-      auto [table, leaf] = find_number(root, key);
-      const std::string last = split_key(key).back();
-      const double v = coordinates[a];
-      // An integer key keeps an integer where the value is one (orders, counts).
-      if (leaf->is_integer() && v == std::round(v) && std::abs(v) < 9e15) {
-        table->insert_or_assign(last, static_cast<std::int64_t>(v));
-      } else {
-        table->insert_or_assign(last, v);
-      }
-    }
+    for (const std::string& key : spec.axes[a].keys) set_number(find_number(root, key), coordinates[a]);
   }
   std::ostringstream text;
   text << root;

@@ -4,12 +4,15 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
+#include <problems/delay_system/delay_system_problem.hpp>
 #include <problems/teleoperation/teleoperation_problem.hpp>
 #include <sweep/runner.hpp>
 #include <sweep/sweep.hpp>
@@ -272,6 +275,76 @@ TEST(SweepRun, RefusesAResultsFileOfAnotherSweepAndLeavesItAlone) {
   o.out = out;
   EXPECT_THROW((void)sweep::run_sweep(s, o), std::invalid_argument);
   EXPECT_EQ(lines_of(out), (std::vector<std::string>{"a,b,c", "1,2,3"}));
+}
+
+}  // namespace
+}  // namespace delaylmi
+
+namespace delaylmi {
+namespace {
+
+// Example 1 of Seuret & Gouaisbaut (2015) with orders 0 and 1, over A[0][0] (an entry of a
+// matrix) and the tolerance (2 is invalid: it must be < 1).
+std::string delay_sweep() {
+  std::string text(problems::delay_system::embedded_benchmark_toml("seuret2015_example1"));
+  const std::string orders = "orders = [0, 1, 2, 3, 4]";
+  const std::size_t at = text.find(orders);
+  if (at != std::string::npos) text.replace(at, orders.size(), "orders = [0, 1]");
+  return text + R"(
+[sweep]
+command = "delay"
+[[sweep.axis]]
+key = "system.A[0][0]"
+values = [-2.0, -1.5]
+[[sweep.axis]]
+key = "analysis.tolerance"
+values = [1e-3, 2.0]
+)";
+}
+
+TEST(SweepDelay, SetsMatrixEntriesAndGivesTheSameRowsWhateverTheWorkers) {
+  const sweep::SweepSpec s = sweep::parse_sweep(delay_sweep(), "d.toml");
+  ASSERT_EQ(s.command, sweep::Command::kDelay);
+  const problems::delay_system::DelaySystemProblem p = problems::delay_system::parse_delay_system(
+      sweep::point_problem_text(s, s.coordinates(2)), "point");
+  EXPECT_EQ(p.system.A(0, 0), -1.5);
+  EXPECT_EQ(p.system.A(1, 1), -0.9);  // the other entries as written
+  EXPECT_EQ(p.orders, (std::vector<int>{0, 1}));
+  // Keys into arrays: an index out of range or a malformed one names no number.
+  for (const char* bad : {"system.A[2][0]", "system.A[0]", "system.A[x][0]", "system.A[0][0"}) {
+    std::string text = delay_sweep();
+    text.replace(text.find("system.A[0][0]"), 14, bad);
+    EXPECT_NE(message_of(text).find("names no number"), std::string::npos) << bad;
+  }
+  std::string with_verdict = delay_sweep();
+  with_verdict.insert(with_verdict.find("command = \"delay\"\n") + 18, "verdict = \"numeric\"\n");
+  EXPECT_NE(message_of(with_verdict).find("only for the teleop commands"), std::string::npos);
+
+  sweep::RunOptions one;
+  one.jobs = 1;
+  sweep::RunOptions two;
+  two.jobs = 2;
+  const sweep::RunSummary a = sweep::run_sweep(s, one);
+  const sweep::RunSummary b = sweep::run_sweep(s, two);
+  ASSERT_EQ(a.points.size(), 4U);
+  ASSERT_EQ(b.points.size(), 4U);
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_EQ(without_seconds(a.points[i]), without_seconds(b.points[i]));
+  // The published system: order 1 certifies 6.059 (the exact margin 6.17258); tolerance 2 is
+  // rejected by the reader, naming the key.
+  const sweep::PointResult& paper = a.points[0];
+  ASSERT_EQ(paper.status, sweep::PointStatus::kOk) << paper.error;
+  EXPECT_EQ(sweep::value_columns(s.command)[0], "max_delay");
+  ASSERT_TRUE(paper.values[0].has_value());
+  EXPECT_NEAR(*paper.values[0], 6.059, 0.01);
+  EXPECT_EQ(paper.values[2], std::optional<double>(1.0));  // the highest order
+  ASSERT_TRUE(paper.values[3].has_value());
+  EXPECT_NEAR(*paper.values[3], 6.1726, 1e-3);
+  EXPECT_LT(*paper.values[0], *paper.values[3]);
+  EXPECT_NE(paper.certificate, "none");
+  EXPECT_GT(paper.sdps, 2);
+  EXPECT_EQ(a.points[1].status, sweep::PointStatus::kInvalidInput);
+  EXPECT_NE(a.points[1].error.find("tolerance"), std::string::npos);
+  EXPECT_EQ(a.points[2].status, sweep::PointStatus::kOk) << a.points[2].error;
 }
 
 }  // namespace

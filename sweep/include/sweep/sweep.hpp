@@ -1,17 +1,18 @@
 #pragma once
 /// \file
-/// Parameter sweeps: one analysis of a problem file — `teleop max-delay` or `teleop doa` — at
+/// Parameter sweeps: one analysis of a problem file — `teleop max-delay`, `teleop doa` or `delay` — at
 /// every point of the Cartesian product of value lists for dotted keys of the file. The
 /// problem file carries a [sweep] table:
 ///
 ///     [sweep]
-///     command = "teleop max-delay"        # or "teleop doa"
+///     command = "teleop max-delay"        # or "teleop doa", "delay"
 ///     tol = 1e-4                          # max-delay: bisection tolerance [s]
 ///     delay = 1.3997                      # doa: the delay [s]
 ///     verdict = "proved"                  # or "numeric": what decides a delay
 ///     mark = [[0.3, 3.0]]                 # points marked on a plot (one value per axis)
 ///     [[sweep.axis]]
-///     key = "controller.K_m"              # a dotted key of the file (a number), or
+///     key = "controller.K_m"              # a dotted key of the file (a number; array
+///                                         # entries as "system.A[1][0]"), or
 ///     # keys = ["controller.K_m", "controller.K_s"]   # several keys set to the same value
 ///     values = { linspace = [0.1, 1.0, 20] }   # or logspace = [a, b, n], or a list
 ///
@@ -29,7 +30,11 @@
 
 namespace delaylmi::sweep {
 
-enum class Command { kTeleopMaxDelay, kTeleopDoa };
+enum class Command {
+  kTeleopMaxDelay,  // teleoperation problem file: the certified max delay of Theorem 1
+  kTeleopDoa,       // teleoperation problem file: δmax at sweep.delay
+  kDelay,           // linear delay-system file (`delaylmi delay`): the Bessel–Legendre hierarchy
+};
 [[nodiscard]] std::string_view to_string(Command c);
 
 struct Axis {
@@ -87,7 +92,9 @@ struct PointResult {
 
 /// The command's headline numbers, the columns of PointResult::values: teleop max-delay
 /// max_delay, max_delay_proved, max_delay_numeric, infeasible_above, margin_at_bound,
-/// proved_margin; teleop doa delta_max, delta_max_proved, omega_bar.
+/// proved_margin; teleop doa delta_max, delta_max_proved, omega_bar; delay max_delay and
+/// min_delay (the certified range of the highest Legendre order of the file), order,
+/// exact_delay_margin, gap_percent.
 [[nodiscard]] std::vector<std::string> value_columns(Command c);
 
 /// The headline number of a command (what a map shows): the index in value_columns and its
