@@ -34,6 +34,9 @@ struct Options {
   std::optional<double> tolerance;
   std::string method = "power-law";
   bool compare = false;
+  bool time_varying = false;  // also the time-varying row (implied by --rate, --h-min)
+  std::vector<double> rate;   // MU_MAX, or MU_MIN,MU_MAX
+  std::optional<double> h_min;
   std::string json;
   std::string plot;
   std::string plot_data;
@@ -127,6 +130,8 @@ std::string delays_text(const dl::LinearDelaySystem& s, double c) {
   return out;
 }
 
+double tv_h_min(const Options& o) { return o.h_min.value_or(0.0); }
+
 int run(const Options& o, nlohmann::json& j) {
   ds::DelaySystemProblem p;
   dl::DelaySystemReport r;
@@ -139,9 +144,20 @@ int run(const Options& o, nlohmann::json& j) {
     opts.search.tolerance = o.tolerance.value_or(p.tolerance);
     opts.search.method =
         o.method == "bisection" ? dl::SearchMethod::kBisection : dl::SearchMethod::kPowerLaw;
+    if (o.time_varying || !o.rate.empty() || o.h_min) {
+      dl::TimeVaryingQuestion q;
+      q.h_min = o.h_min.value_or(0.0);
+      if (o.rate.size() > 2 || (o.rate.size() == 2 && !(o.rate[0] <= o.rate[1]))) {
+        throw std::invalid_argument(
+            "--rate: expected MU_MAX or MU_MIN,MU_MAX with MU_MIN ≤ MU_MAX");
+      }
+      if (!o.rate.empty()) q.rate_max = o.rate.back();
+      opts.time_varying = q;
+    }
     const auto progress = [&](int N, const dl::SearchStep& s) {
       if (o.verbose) {
-        fmt::print(stderr, "N={} SDP {:>3} {:<6} {} = {:.6f}  margin {:>11}  {}\n", N, s.sdp,
+        fmt::print(stderr, "{} SDP {:>3} {:<6} {} = {:.6f}  margin {:>11}  {}\n",
+                   N == dl::kTimeVaryingRow ? std::string("TV") : fmt::format("N={}", N), s.sdp,
                    dl::to_string(s.phase), p.system.delays.size() > 1 ? "c" : "h", s.delay,
                    s.margin ? fmt::format("{:.3e}", *s.margin) : std::string("none"),
                    s.feasible ? (s.proved ? "proved" : "numerically verified") : "not certified");
@@ -215,6 +231,21 @@ int run(const Options& o, nlohmann::json& j) {
                  b.seconds, exact_col,
                  row.gap_percent ? fmt::format("{:.3f}", *row.gap_percent) : std::string("-"),
                  row.outside_exact ? "  OUTSIDE THE EXACT INTERVAL" : "");
+    }
+    if (r.time_varying) {
+      const dl::HierarchyBound& b = r.time_varying->bound;
+      fmt::print("{:>2}  {:<22} {:<21} {:>7} {:<27} {:>4}{} {:>8.3f} {:>9} {:>7}{}\n", "TV",
+                 range(b), b.certified_at_start ? evidence(b.upper.at_certified) : "-", b.scalars,
+                 b.blocks, b.sdps, bisection ? fmt::format(" {:>6}", "") : std::string(),
+                 b.seconds, exact_col,
+                 r.time_varying->gap_percent ? fmt::format("{:.3f}", *r.time_varying->gap_percent)
+                                             : std::string("-"),
+                 r.time_varying->outside_exact ? "  OUTSIDE THE EXACT INTERVAL" : "");
+      fmt::print("TV: time-varying delay h(t) in [{:g}, h], dh/dt {} (Wirtinger on each "
+                 "subinterval, reciprocally convex combination); the exact column is the "
+                 "constant delay's\n",
+                 tv_h_min(o), o.rate.empty() ? std::string("unbounded")
+                                                  : fmt::format("<= {:g}", o.rate.back()));
     }
     if (scaled) {
       for (const dl::HierarchyRow& row : r.rows) {
@@ -303,6 +334,28 @@ int run(const Options& o, nlohmann::json& j) {
                                : nlohmann::json(nullptr);
     j["hierarchy"].push_back(h);
   }
+  if (r.time_varying) {
+    const dl::HierarchyRow& row = *r.time_varying;
+    const dl::HierarchyBound& b = row.bound;
+    nlohmann::json tv{{"h_min", tv_h_min(o)},
+                      {"rate_max", o.rate.empty() ? nlohmann::json(nullptr)
+                                                  : nlohmann::json(o.rate.back())},
+                      {"certified_at_start", b.certified_at_start},
+                      {"max_delay", b.certified_at_start ? opt(b.upper.certified) : nullptr},
+                      {"upper", end_json(b.upper)},
+                      {"proved", b.certified_at_start && b.upper.at_certified.proved_feasible},
+                      {"scalars", b.scalars},
+                      {"blocks", b.blocks},
+                      {"sdps", b.sdps},
+                      {"seconds", b.seconds},
+                      {"gap_percent", opt(row.gap_percent)},
+                      {"outside_exact", row.outside_exact},
+                      {"message", b.message}};
+    if (b.certified_at_start) tv["certificate"] = certificate_json(b.upper.at_certified);
+    j["time_varying"] = tv;
+  } else {
+    j["time_varying"] = nullptr;
+  }
   j["seconds"] = r.seconds;
   return code;
 }
@@ -325,6 +378,17 @@ void register_delay(CLI::App& app) {
   cmd->add_option("--method", o->method, "power-law (default) or bisection")
       ->check(CLI::IsMember({"power-law", "bisection"}));
   cmd->add_flag("--compare", o->compare, "Also run the other search and print its SDP counts");
+  cmd->add_flag("--time-varying", o->time_varying,
+                "Also the bound for a time-varying delay h(t) in [h_min, h] (one delay)");
+  cmd->add_option("--rate", o->rate,
+                  "Bound on dh/dt for --time-varying: MU_MAX or MU_MIN,MU_MAX (only MU_MAX "
+                  "enters the condition); implies --time-varying")
+      ->delimiter(',')
+      ->expected(1, 2);
+  cmd->add_option("--h-min", o->h_min,
+                  "Lower end of the time-varying delay's range (default 0); implies "
+                  "--time-varying")
+      ->check(CLI::NonNegativeNumber);
   add_json_option(cmd, o->json, "the results");
   cmd->add_option("--plot", o->plot, "Write DIR/delay_bounds.svg: bound against N (gnuplot)");
   add_plot_data_option(cmd, o->plot_data)->needs(cmd->get_option("--plot"));

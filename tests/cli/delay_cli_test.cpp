@@ -128,4 +128,37 @@ TEST_F(DelayCliTest, Benchmark2Interval) {
   EXPECT_LE(row.at("upper").at("certified").get<double>(), iv.at("upper").get<double>());
 }
 
+TEST_F(DelayCliTest, TimeVaryingRow) {
+  const std::string file = "'" + (kData / "seuret2015_example1.toml").string() + "'";
+  ASSERT_EQ(run("delay " + file + " --orders 1 --rate 0,0.5 --json -"), 0)
+      << read(dir_ / "stderr");
+  const std::string out = read(dir_ / "stdout");
+  const nlohmann::json j = nlohmann::json::parse(out.substr(out.find("{\n")));
+  const nlohmann::json& tv = j.at("time_varying");
+  ASSERT_TRUE(tv.is_object());
+  EXPECT_EQ(tv.at("rate_max").get<double>(), 0.5);
+  EXPECT_EQ(tv.at("h_min").get<double>(), 0.0);
+  EXPECT_TRUE(tv.at("proved").get<bool>());
+  EXPECT_FALSE(tv.at("outside_exact").get<bool>());
+  // A time-varying delay is harder than the constant one of the same order (6.059).
+  const double h = tv.at("max_delay").get<double>();
+  EXPECT_GT(h, 1.0);
+  EXPECT_LT(h, j.at("hierarchy")[0].at("max_delay").get<double>());
+  EXPECT_NE(out.find("TV"), std::string::npos);
+  // Without the options there is no time-varying row.
+  ASSERT_EQ(run("delay " + file + " --orders 0 --json -"), 0) << read(dir_ / "stderr");
+  const std::string plain = read(dir_ / "stdout");
+  EXPECT_TRUE(nlohmann::json::parse(plain.substr(plain.find("{\n"))).at("time_varying").is_null());
+  // Bad rate bounds, a range that starts above the search's start delay, several delays.
+  EXPECT_EQ(run("delay " + file + " --rate 0.6,0.5 --quiet"), 2);
+  EXPECT_EQ(run("delay " + file + " --rate nan --quiet"), 2);
+  EXPECT_EQ(run("delay " + file + " --h-min 2 --quiet"), 2);
+  const fs::path two = write("two.toml",
+                             "[system]\nA = [[-2.0, 0.0], [0.0, -2.0]]\n"
+                             "[[system.delay]]\nmatrix = [[-0.5, 0.0], [0.0, -0.5]]\n"
+                             "nominal = 1.0\n[[system.delay]]\n"
+                             "matrix = [[-0.5, 0.0], [0.0, -0.5]]\nnominal = 2.0\n");
+  EXPECT_EQ(run("delay '" + two.string() + "' --time-varying --quiet"), 2);
+}
+
 }  // namespace

@@ -7,6 +7,30 @@
 
 namespace delaylmi::analysis::delay {
 
+namespace {
+
+// The gap to the exact interval that holds the start delay, and whether a certified end lies
+// outside it (a soundness bug, never expected).
+void judge(HierarchyRow& row, const DelaySystemReport& out) {
+  const SearchEnd& up = row.bound.upper;
+  if (up.certified && out.explored_interval && out.explored_interval->upper) {
+    const double exact = *out.explored_interval->upper;
+    row.gap_percent = 100 * (exact - *up.certified) / exact;
+    row.outside_exact = *up.certified > exact;
+  }
+  if (row.bound.certified_at_start && !out.explored_interval &&
+      out.exact.outcome == ExactOutcome::kDecided) {
+    row.outside_exact = true;  // certified at a delay the exact analysis calls unstable
+  }
+  const std::optional<SearchEnd>& low = row.bound.lower;
+  if (low && low->certified && out.explored_interval &&
+      *low->certified < out.explored_interval->lower) {
+    row.outside_exact = true;
+  }
+}
+
+}  // namespace
+
 DelaySystemReport analyse_delay_system(const LinearDelaySystem& system,
                                        const DelaySystemOptions& options,
                                        const std::function<void(int, const SearchStep&)>& progress) {
@@ -18,6 +42,15 @@ DelaySystemReport analyse_delay_system(const LinearDelaySystem& system,
       throw InvalidDelaySystem(fmt::format("order N = {}: expected 0 ≤ N ≤ {}", N, kMaxLegendreOrder));
   }
   options.search.validate();
+  if (options.time_varying) {
+    if (system.delays.size() != 1) {
+      throw InvalidDelaySystem(fmt::format(
+          "time-varying delays: one delay only (the file has {})", system.delays.size()));
+    }
+    const TimeVaryingDelay range{options.time_varying->h_min, options.search.start_delay,
+                                 options.time_varying->rate_max};
+    range.validate();  // h_min ≥ 0, below the start delay, a finite rate bound
+  }
   DelaySystemReport out;
   out.exact = exact_delay_analysis(system, options.exact);
   const double h0 = options.search.start_delay;
@@ -39,22 +72,25 @@ DelaySystemReport analyse_delay_system(const LinearDelaySystem& system,
         [&](const SearchStep& s) {
           if (progress) progress(N, s);
         });
-    const SearchEnd& up = row.bound.upper;
-    if (up.certified && out.explored_interval && out.explored_interval->upper) {
-      const double exact = *out.explored_interval->upper;
-      row.gap_percent = 100 * (exact - *up.certified) / exact;
-      row.outside_exact = *up.certified > exact;
-    }
-    if (row.bound.certified_at_start && !out.explored_interval &&
-        out.exact.outcome == ExactOutcome::kDecided) {
-      row.outside_exact = true;  // certified at a delay the exact analysis calls unstable
-    }
-    const std::optional<SearchEnd>& low = row.bound.lower;
-    if (low && low->certified && out.explored_interval &&
-        *low->certified < out.explored_interval->lower) {
+    judge(row, out);
+    out.rows.push_back(std::move(row));
+  }
+  if (options.time_varying) {
+    SearchSettings tv = options.search;
+    tv.lower_end = false;
+    HierarchyRow row;
+    row.bound = time_varying_max_delay(
+        system, options.time_varying->h_min, options.time_varying->rate_max, options.hierarchy,
+        tv, [&](const SearchStep& s) {
+          if (progress) progress(kTimeVaryingRow, s);
+        });
+    judge(row, out);
+    // The range [h_min, h_max] holds the constant delays h_min too.
+    if (row.bound.certified_at_start && out.explored_interval &&
+        options.time_varying->h_min < out.explored_interval->lower) {
       row.outside_exact = true;
     }
-    out.rows.push_back(std::move(row));
+    out.time_varying = std::move(row);
   }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;

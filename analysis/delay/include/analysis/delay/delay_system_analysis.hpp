@@ -12,8 +12,16 @@
 #include "analysis/delay/bessel_legendre_hierarchy.hpp"
 #include "analysis/delay/crossings.hpp"
 #include "analysis/delay/delay_independent.hpp"
+#include "analysis/delay/time_varying_delay.hpp"
 
 namespace delaylmi::analysis::delay {
+
+/// The time-varying-delay question (time_varying_delay.hpp): the largest h_max such that every
+/// delay with h_min ≤ h(t) ≤ h_max and ḣ ≤ rate_max (no bound when empty) keeps it stable.
+struct TimeVaryingQuestion {
+  double h_min = 0;
+  std::optional<double> rate_max;
+};
 
 struct DelaySystemOptions {
   std::vector<int> orders{0, 1, 2, 3};
@@ -24,7 +32,12 @@ struct DelaySystemOptions {
   ExactSettings exact;
   /// Also solve the delay-independent LMI (delay_independent.hpp) when A + Ad is Hurwitz.
   bool delay_independent_test = true;
+  /// Also search the time-varying bound (one delay only; the search starts at
+  /// search.start_delay, which must exceed h_min).
+  std::optional<TimeVaryingQuestion> time_varying;
 };
+
+inline constexpr int kTimeVaryingRow = -1;
 
 struct HierarchyRow {
   HierarchyBound bound;
@@ -44,11 +57,14 @@ struct DelaySystemReport {
   /// The delay-independent LMI (engaged when solved: A + Ad Hurwitz and the option set).
   std::optional<DelayIndependentTest> delay_independent_lmi;
   std::vector<HierarchyRow> rows;  // one per order, in the order given
+  /// The time-varying bound (engaged with DelaySystemOptions::time_varying); never above the
+  /// exact constant-delay margin, which `outside_exact` of its row checks.
+  std::optional<HierarchyRow> time_varying;
   double seconds = 0;
 };
 
 /// Throws InvalidDelaySystem for invalid data or options or an order outside 0..8. `progress`
-/// gets (N, step) for every SDP.
+/// gets (N, step) for every SDP (N = kTimeVaryingRow for the time-varying search).
 [[nodiscard]] DelaySystemReport analyse_delay_system(
     const LinearDelaySystem& system, const DelaySystemOptions& options = {},
     const std::function<void(int, const SearchStep&)>& progress = {});
