@@ -5,7 +5,7 @@
 /// subintervals combined by the reciprocally convex lemma (Seuret & Gouaisbaut, "Wirtinger-based
 /// integral inequality: application to time-delay systems", Automatica 49 (2013) 2860–2866,
 /// §4; Park, Ko & Jeong, "Reciprocally convex approach to stability of systems with time-varying
-/// delays", Automatica 47 (2011) 235–238). docs/delay-systems.md §5 gives the derivation.
+/// delays", Automatica 47 (2011) 235–238). docs/delay-systems.md §7 gives the derivation.
 ///
 /// With h_1 = h_min, h_2 = h_max, h_12 = h_2 − h_1 and
 ///   ξ = [x(t); x(t−h_1); x(t−h(t)); x(t−h_2); ν_0; ν_1; ν_2]  (e_1 … e_7 its n-blocks),
