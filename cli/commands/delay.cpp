@@ -33,6 +33,8 @@ struct Options {
   std::vector<int> orders;  // empty: the file's
   std::optional<double> tolerance;
   std::string method = "power-law";
+  std::string solver = "delaylmi";
+  bool interval = false;  // search the lower end too, whatever A + Ad
   bool compare = false;
   bool time_varying = false;  // also the time-varying row (implied by --rate, --h-min)
   std::vector<double> rate;   // MU_MAX, or MU_MIN,MU_MAX
@@ -73,6 +75,16 @@ nlohmann::json end_json(const dl::SearchEnd& e) {
           {"failed", opt(e.failed)},
           {"converged", e.converged},
           {"at_limit", e.at_limit}};
+}
+
+// [lower, upper] of the certified delays: lower is 0 when the lower end was not searched (the
+// certificate of every delay below the upper end then rests on the stability at h = 0), null
+// when not certified at the start delay.
+nlohmann::json interval_json(const dl::HierarchyBound& b) {
+  if (!b.certified_at_start || !b.upper.certified) return nullptr;
+  const nlohmann::json lower =
+      b.lower ? opt(b.lower->certified) : nlohmann::json(0.0);
+  return nlohmann::json::array({lower, *b.upper.certified});
 }
 
 nlohmann::json certificate_json(const dl::HierarchyTest& t) {
@@ -144,6 +156,8 @@ int run(const Options& o, nlohmann::json& j) {
     opts.search.tolerance = o.tolerance.value_or(p.tolerance);
     opts.search.method =
         o.method == "bisection" ? dl::SearchMethod::kBisection : dl::SearchMethod::kPowerLaw;
+    opts.search.lower_end = o.interval;
+    opts.hierarchy.solve.backend = lmi::parse_backend(o.solver);
     if (o.time_varying || !o.rate.empty() || o.h_min) {
       dl::TimeVaryingQuestion q;
       q.h_min = o.h_min.value_or(0.0);
@@ -256,8 +270,9 @@ int run(const Options& o, nlohmann::json& j) {
         }
       }
     }
-    fmt::print("(search: {}, tolerance {:g} relative; each SDP certifies its own delay)\n",
-               o.method, o.tolerance.value_or(p.tolerance));
+    fmt::print("(search: {}, tolerance {:g} relative, solver {}; each SDP certifies its own "
+               "delay)\n",
+               o.method, o.tolerance.value_or(p.tolerance), o.solver);
   }
   int code = kExitOk;
   if (!o.plot.empty()) {
@@ -306,6 +321,7 @@ int run(const Options& o, nlohmann::json& j) {
   } else {
     j["delay_independent_lmi"] = nullptr;
   }
+  j["solver"] = o.solver;
   j["search"] = {{"method", o.method}, {"tolerance", o.tolerance.value_or(p.tolerance)},
                  {"start_delay", p.start_delay}, {"lower_end", r.lower_end_searched}};
   j["hierarchy"] = nlohmann::json::array();
@@ -315,6 +331,7 @@ int run(const Options& o, nlohmann::json& j) {
     nlohmann::json h{{"order", b.order},
                      {"certified_at_start", b.certified_at_start},
                      {"max_delay", b.certified_at_start ? opt(b.upper.certified) : nullptr},
+                     {"interval", interval_json(b)},
                      {"upper", end_json(b.upper)},
                      {"lower", b.lower ? end_json(*b.lower) : nlohmann::json(nullptr)},
                      {"proved", b.certified_at_start && b.upper.at_certified.proved_feasible},
@@ -378,6 +395,11 @@ void register_delay(CLI::App& app) {
   cmd->add_option("--method", o->method, "power-law (default) or bisection")
       ->check(CLI::IsMember({"power-law", "bisection"}));
   cmd->add_flag("--compare", o->compare, "Also run the other search and print its SDP counts");
+  cmd->add_flag("--interval", o->interval,
+                "Also search the smallest certified delay (automatic when A + sum A_i is not "
+                "Hurwitz)");
+  cmd->add_option("--solver", o->solver, "SDP solver: delaylmi (default), csdp or sdpa")
+      ->check(CLI::IsMember({"delaylmi", "csdp", "sdpa"}));
   cmd->add_flag("--time-varying", o->time_varying,
                 "Also the bound for a time-varying delay h(t) in [h_min, h] (one delay)");
   cmd->add_option("--rate", o->rate,

@@ -161,4 +161,30 @@ TEST_F(DelayCliTest, TimeVaryingRow) {
   EXPECT_EQ(run("delay '" + two.string() + "' --time-varying --quiet"), 2);
 }
 
+TEST_F(DelayCliTest, IntervalAndSolverOptions) {
+  const std::string file = "'" + (kData / "seuret2015_example1.toml").string() + "'";
+  // --interval searches the lower end of a system stable at h = 0: down to the search's limit.
+  ASSERT_EQ(run("delay " + file + " --orders 0 --interval --json -"), 0) << read(dir_ / "stderr");
+  std::string out = read(dir_ / "stdout");
+  nlohmann::json j = nlohmann::json::parse(out.substr(out.find("{\n")));
+  const nlohmann::json& row = j.at("hierarchy")[0];
+  ASSERT_TRUE(row.at("interval").is_array());
+  EXPECT_TRUE(row.at("lower").at("at_limit").get<bool>());
+  EXPECT_NEAR(row.at("interval")[1].get<double>(), 4.472, 1e-3);
+  EXPECT_EQ(j.at("solver"), "delaylmi");
+  // Without it, the interval starts at 0.
+  ASSERT_EQ(run("delay " + file + " --orders 0 --json -"), 0) << read(dir_ / "stderr");
+  out = read(dir_ / "stdout");
+  j = nlohmann::json::parse(out.substr(out.find("{\n")));
+  EXPECT_EQ(j.at("hierarchy")[0].at("interval")[0].get<double>(), 0.0);
+  // The same bound through csdp (installed by scripts/setup.sh), to the search's tolerance.
+  ASSERT_EQ(run("delay " + file + " --orders 0 --solver csdp --json -"), 0)
+      << read(dir_ / "stderr");
+  out = read(dir_ / "stdout");
+  j = nlohmann::json::parse(out.substr(out.find("{\n")));
+  EXPECT_EQ(j.at("solver"), "csdp");
+  EXPECT_NEAR(j.at("hierarchy")[0].at("max_delay").get<double>(), 4.472, 2e-3);
+  EXPECT_EQ(run("delay " + file + " --solver mosek --quiet"), 2);
+}
+
 }  // namespace
