@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <new>
 #include <stdexcept>
 
@@ -11,7 +12,10 @@
 
 #include <analysis/delay/delay_system_analysis.hpp>
 #include <analysis/delay/teleoperation_lk.hpp>
+#include <analysis/placement/bessel_legendre_analysis.hpp>
+#include <lmi/solve.hpp>
 #include <problems/delay_system/delay_system_problem.hpp>
+#include <problems/flexarm/receptance_problem.hpp>
 #include <problems/teleoperation/lmi_data.hpp>
 #include <problems/teleoperation/teleoperation_problem.hpp>
 
@@ -100,6 +104,38 @@ void delay_point(const std::string& text, const std::string& origin, PointResult
   }
 }
 
+/// `delaylmi place`'s analysis of a fixed gain: the largest decay rate α certified by the
+/// Bessel–Legendre LMIs for the file's first [check] gain, at the file's [placement] orders
+/// ((2,1) for "auto") and with its solver. The certificate is the a-posteriori check of
+/// docs/lmi-placement.md §3.5, in floating point: "numeric".
+void place_point(const std::string& text, const std::string& origin,
+                 const std::filesystem::path& base, PointResult& r) {
+  namespace pl = analysis::placement;
+  const problems::flexarm::ReceptanceProblem p =
+      problems::flexarm::parse_receptance_problem(text, origin, base);
+  if (!p.plant) {
+    throw std::invalid_argument(fmt::format(
+        "{}: place sweeps need a modal [plant] model (a measured receptance has none)", origin));
+  }
+  if (p.check_gains.empty()) {
+    throw std::invalid_argument(fmt::format(
+        "{}: place sweeps analyse the first gain of [check] k, and the file has none", origin));
+  }
+  const std::vector<double>& gain = p.check_gains.front();
+  const Eigen::VectorXd k =
+      Eigen::Map<const Eigen::VectorXd>(gain.data(), static_cast<Eigen::Index>(gain.size()));
+  const pl::ScaledModel model = pl::ScaledModel::build(*p.plant, p.delays);
+  pl::AnalysisOptions o;
+  if (p.placement.orders) o.orders = {(*p.placement.orders)[0], (*p.placement.orders)[1]};
+  o.solve.backend = lmi::parse_backend(p.placement.solver);
+  const pl::DecayRateReport d = pl::max_certified_decay_rate(model, k, o);
+  r.sdps = d.sdps;
+  r.values = {d.alpha, d.upper, static_cast<double>(o.orders.n1),
+              static_cast<double>(o.orders.n2)};
+  r.certificate = d.alpha ? "numeric" : "none";
+  if (!d.alpha) r.error = "no decay rate certified down to the search's limit";
+}
+
 }  // namespace
 
 std::string_view to_string(PointStatus s) {
@@ -126,6 +162,7 @@ std::vector<std::string> value_columns(Command c) {
     case Command::kTeleopDoa: return {"delta_max", "delta_max_proved", "omega_bar"};
     case Command::kDelay:
       return {"max_delay", "min_delay", "order", "exact_delay_margin", "gap_percent"};
+    case Command::kPlace: return {"certified_alpha", "alpha_not_certified", "order_1", "order_2"};
   }
   return {};
 }
@@ -135,6 +172,7 @@ Headline headline(Command c) {
     case Command::kTeleopMaxDelay: return {0, "max delay [s]"};
     case Command::kTeleopDoa: return {0, "delta_max"};
     case Command::kDelay: return {0, "certified max delay (highest order)"};
+    case Command::kPlace: return {0, "certified decay rate alpha [1/s]"};
   }
   return {};
 }
@@ -150,6 +188,8 @@ PointResult evaluate_point(const SweepSpec& spec, std::size_t index) {
     const std::string origin = fmt::format("{} (point {})", spec.origin, index);
     if (spec.command == Command::kDelay) {
       delay_point(text, origin, r);
+    } else if (spec.command == Command::kPlace) {
+      place_point(text, origin, std::filesystem::path(spec.origin).parent_path(), r);
     } else {
       const tp::TeleoperationProblem problem = tp::parse_teleoperation(text, origin);
       if (spec.command == Command::kTeleopMaxDelay) {

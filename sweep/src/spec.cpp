@@ -272,6 +272,7 @@ std::string_view to_string(Command c) {
     case Command::kTeleopMaxDelay: return "teleop max-delay";
     case Command::kTeleopDoa: return "teleop doa";
     case Command::kDelay: return "delay";
+    case Command::kPlace: return "place";
   }
   return "?";
 }
@@ -313,7 +314,7 @@ SweepSpec parse_sweep(std::string_view toml_text, std::string_view origin) {
   const toml::node* command = s.get("command");
   if (command == nullptr) {
     throw std::invalid_argument(fmt::format("{}: [sweep] needs command = \"teleop max-delay\", "
-                                            "\"teleop doa\" or \"delay\"", origin));
+                                            "\"teleop doa\", \"delay\" or \"place\"", origin));
   }
   const std::optional<std::string> name = command->value<std::string>();
   if (name == "teleop max-delay") {
@@ -322,9 +323,12 @@ SweepSpec parse_sweep(std::string_view toml_text, std::string_view origin) {
     spec.command = Command::kTeleopDoa;
   } else if (name == "delay") {
     spec.command = Command::kDelay;
+  } else if (name == "place") {
+    spec.command = Command::kPlace;
   } else {
     fail(origin, *command,
-         "sweep.command: expected \"teleop max-delay\", \"teleop doa\" or \"delay\"");
+         "sweep.command: expected \"teleop max-delay\", \"teleop doa\", \"delay\" or "
+         "\"place\"");
   }
   if (const toml::node* t = s.get("tol")) {
     spec.tolerance = finite_number(origin, *t, "sweep.tol");
@@ -342,7 +346,9 @@ SweepSpec parse_sweep(std::string_view toml_text, std::string_view origin) {
       fail(origin, *v, "sweep.verdict: expected \"proved\" or \"numeric\"");
     }
     spec.numeric_verdict = verdict == "numeric";
-    if (spec.command == Command::kDelay) fail(origin, *v, "sweep.verdict: only for the teleop commands");
+    if (spec.command == Command::kDelay || spec.command == Command::kPlace) {
+      fail(origin, *v, "sweep.verdict: only for the teleop commands");
+    }
   }
   const toml::node* axes = s.get("axis");
   const toml::array* list = axes != nullptr ? axes->as_array() : nullptr;

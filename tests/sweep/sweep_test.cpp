@@ -347,5 +347,53 @@ TEST(SweepDelay, SetsMatrixEntriesAndGivesTheSameRowsWhateverTheWorkers) {
   EXPECT_EQ(a.points[2].status, sweep::PointStatus::kOk) << a.points[2].error;
 }
 
+// The flexible arm's test case 1 (problems/flexarm/data/place_tc1.toml) over τf: the certified
+// decay rate of its published gain ([check] k) at orders (2,1).
+std::string place_sweep() {
+  const std::filesystem::path f = std::filesystem::path(DELAYLMI_TEST_DATA_DIR) / ".." / ".." /
+                                  "problems" / "flexarm" / "data" / "place_tc1.toml";
+  std::ifstream in(f);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str() + R"(
+[sweep]
+command = "place"
+
+[[sweep.axis]]
+key = "feedback.tau_f"
+values = [0.04, -1.0]
+)";
+}
+
+TEST(SweepPlace, CertifiedDecayRateOfTheCheckGain) {
+  const sweep::SweepSpec s = sweep::parse_sweep(place_sweep(), "place.toml");
+  ASSERT_EQ(s.command, sweep::Command::kPlace);
+  EXPECT_EQ(sweep::value_columns(s.command)[0], "certified_alpha");
+  std::string with_verdict = place_sweep();
+  with_verdict.insert(with_verdict.find("command = \"place\"\n") + 18, "verdict = \"numeric\"\n");
+  EXPECT_NE(message_of(with_verdict).find("only for the teleop commands"), std::string::npos);
+
+  sweep::RunOptions one;
+  one.jobs = 1;
+  sweep::RunOptions two;
+  two.jobs = 2;
+  const sweep::RunSummary a = sweep::run_sweep(s, one);
+  const sweep::RunSummary b = sweep::run_sweep(s, two);
+  ASSERT_EQ(a.points.size(), 2U);
+  for (std::size_t i = 0; i < 2; ++i) EXPECT_EQ(without_seconds(a.points[i]), without_seconds(b.points[i]));
+  const sweep::PointResult& paper = a.points[0];
+  ASSERT_EQ(paper.status, sweep::PointStatus::kOk) << paper.error;
+  ASSERT_TRUE(paper.values[0].has_value()) << paper.error;
+  EXPECT_GT(*paper.values[0], 0.0);  // the published gain is stabilising
+  ASSERT_TRUE(paper.values[1].has_value());
+  EXPECT_GT(*paper.values[1], *paper.values[0]);  // the bracket of the decay-rate search
+  EXPECT_EQ(paper.values[2], std::optional<double>(2.0));
+  EXPECT_EQ(paper.values[3], std::optional<double>(1.0));
+  EXPECT_EQ(paper.certificate, "numeric");  // the a-posteriori check is in floating point
+  EXPECT_GT(paper.sdps, 2);
+  EXPECT_EQ(a.points[1].status, sweep::PointStatus::kInvalidInput);
+  EXPECT_NE(a.points[1].error.find("tau_f"), std::string::npos) << a.points[1].error;
+}
+
 }  // namespace
 }  // namespace delaylmi

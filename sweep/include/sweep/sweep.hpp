@@ -5,7 +5,7 @@
 /// problem file carries a [sweep] table:
 ///
 ///     [sweep]
-///     command = "teleop max-delay"        # or "teleop doa", "delay"
+///     command = "teleop max-delay"        # or "teleop doa", "delay", "place"
 ///     tol = 1e-4                          # max-delay: bisection tolerance [s]
 ///     delay = 1.3997                      # doa: the delay [s]
 ///     verdict = "proved"                  # or "numeric": what decides a delay
@@ -34,6 +34,8 @@ enum class Command {
   kTeleopMaxDelay,  // teleoperation problem file: the certified max delay of Theorem 1
   kTeleopDoa,       // teleoperation problem file: δmax at sweep.delay
   kDelay,           // linear delay-system file (`delaylmi delay`): the Bessel–Legendre hierarchy
+  kPlace,           // placement file (`delaylmi place`): the certified decay rate of its first
+                    // [check] gain
 };
 [[nodiscard]] std::string_view to_string(Command c);
 
