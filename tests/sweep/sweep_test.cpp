@@ -100,7 +100,7 @@ TEST(SweepSpec, RejectsBadTablesNamingThePlace) {
   EXPECT_NE(message_of(paper_with("[sweep]\ncommand = \"teleop doa\"\nbogus = 1\n"))
                 .find("unknown key 'sweep.bogus'"),
             std::string::npos);
-  EXPECT_NE(message_of(paper_with("[sweep]\ncommand = \"place\"\n[[sweep.axis]]\nkey = "
+  EXPECT_NE(message_of(paper_with("[sweep]\ncommand = \"receptance\"\n[[sweep.axis]]\nkey = "
                                   "\"controller.K_m\"\nvalues = [1.0]\n"))
                 .find("sweep.command"),
             std::string::npos);
