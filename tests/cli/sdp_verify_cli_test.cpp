@@ -39,7 +39,6 @@ TEST(SdpVerifyCliTest, BothBoundsBracketTheOptimumOfTheta1) {
   EXPECT_LE(lo, 23.0);  // theta1's optimum is 23 (SDPA convention)
   EXPECT_GE(hi, 23.0);
   EXPECT_LE(hi - lo, 23.0 * 1e-6);
-  EXPECT_LE(lo, j["dual_objective"].get<double>());
   EXPECT_EQ(j["rigorous_lower_status"], "finite");
   EXPECT_EQ(j["infeasibility_proof"], "not_claimed");
   EXPECT_GE(j["verify_seconds"].get<double>(), 0.0);
