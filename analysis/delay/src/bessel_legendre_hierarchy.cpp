@@ -112,24 +112,10 @@ HierarchyTest test_hierarchy(const LinearDelaySystem& system, double delay, int 
                              const HierarchyOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   const detail::MarginProblem b = build(system, delay, order);
-  HierarchyTest out;
+  HierarchyTest out = detail::solve_margin_test(b, options);
   out.order = order;
   out.delay = delay;
   out.phi_order = b.p.constraints()[b.margined[0]].expr.rows();  // dim ξ
-  const lmi::CompiledProblem compiled = lmi::compile(b.p);
-  out.scalars = compiled.size.used_scalar_variables;
-  out.blocks = compiled.size.block_summary();
-  const lmi::Result r = lmi::solve(b.p, compiled, options.solve);
-  out.status = r.status;
-  out.message = r.message;
-  const detail::MarginVerdict v = detail::margin_verdict(b, r);
-  out.margin = v.margin;
-  out.verified_margin = v.verified_margin;
-  out.proved_margin = v.proved_margin;
-  out.numerically_feasible = v.numerically_feasible;
-  out.proved_feasible = v.proved_feasible;
-  out.feasible =
-      options.decide_on == Evidence::kProved ? out.proved_feasible : out.numerically_feasible;
   out.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;

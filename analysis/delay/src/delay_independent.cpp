@@ -50,18 +50,16 @@ DelayIndependentTest test_delay_independent(const LinearDelaySystem& system,
   mp.add_required("normalisation", traces == 1.0);
   p.add("t_at_most_1", mp.t.expr <= 1.0);
   p.maximize(mp.t);
-  const lmi::Result r = lmi::solve(p, options.solve);
+  const HierarchyTest r = detail::solve_margin_test(mp, options);
   DelayIndependentTest out;
   out.status = r.status;
   out.message = r.message;
-  out.scalars = r.size.used_scalar_variables;
-  const detail::MarginVerdict v = detail::margin_verdict(mp, r);
-  out.verified_margin = v.verified_margin;
-  out.proved_margin = v.proved_margin;
-  out.numerically_feasible = v.numerically_feasible;
-  out.proved_feasible = v.proved_feasible;
-  out.feasible =
-      options.decide_on == Evidence::kProved ? out.proved_feasible : out.numerically_feasible;
+  out.scalars = r.scalars;
+  out.verified_margin = r.verified_margin;
+  out.proved_margin = r.proved_margin;
+  out.numerically_feasible = r.numerically_feasible;
+  out.proved_feasible = r.proved_feasible;
+  out.feasible = r.feasible;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

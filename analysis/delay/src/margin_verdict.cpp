@@ -52,4 +52,23 @@ MarginVerdict margin_verdict(const MarginProblem& mp, const lmi::Result& r) {
   return out;
 }
 
+HierarchyTest solve_margin_test(const MarginProblem& mp, const HierarchyOptions& options) {
+  HierarchyTest out;
+  const lmi::CompiledProblem compiled = lmi::compile(mp.p);
+  out.scalars = compiled.size.used_scalar_variables;
+  out.blocks = compiled.size.block_summary();
+  const lmi::Result r = lmi::solve(mp.p, compiled, options.solve);
+  out.status = r.status;
+  out.message = r.message;
+  const MarginVerdict v = margin_verdict(mp, r);
+  out.margin = v.margin;
+  out.verified_margin = v.verified_margin;
+  out.proved_margin = v.proved_margin;
+  out.numerically_feasible = v.numerically_feasible;
+  out.proved_feasible = v.proved_feasible;
+  out.feasible =
+      options.decide_on == Evidence::kProved ? out.proved_feasible : out.numerically_feasible;
+  return out;
+}
+
 }  // namespace delaylmi::analysis::delay::detail

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include <analysis/delay/bessel_legendre_hierarchy.hpp>
 #include <lmi/problem.hpp>
 #include <lmi/solve.hpp>
 
@@ -37,5 +38,11 @@ struct MarginVerdict {
 /// The verdict at the solver's point: λmin(E_k) = λmin(E_k − t·I) + t from the checks, and the
 /// proof of λmin(E_k − t·I) > −t (sdp/definiteness.hpp, exact fallback up to order 40).
 [[nodiscard]] MarginVerdict margin_verdict(const MarginProblem& mp, const lmi::Result& r);
+
+/// Compiles and solves `mp` and fills what every margin test reports: the size (scalars,
+/// blocks), the solver's status and message, the margins and the verdicts, and `feasible` on
+/// options.decide_on. The caller sets order, delay, phi_order and seconds.
+[[nodiscard]] HierarchyTest solve_margin_test(const MarginProblem& mp,
+                                              const HierarchyOptions& options);
 
 }  // namespace delaylmi::analysis::delay::detail
