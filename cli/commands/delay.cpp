@@ -36,6 +36,7 @@ struct Options {
   std::string solver = "delaylmi";
   bool interval = false;  // search the lower end too, whatever A + Ad
   bool compare = false;
+  bool cold = false;  // every order from the start delay
   bool time_varying = false;  // also the time-varying row (implied by --rate, --h-min)
   std::vector<double> rate;   // MU_MAX, or MU_MIN,MU_MAX
   std::optional<double> h_min;
@@ -157,6 +158,7 @@ int run(const Options& o, nlohmann::json& j) {
     opts.search.method =
         o.method == "bisection" ? dl::SearchMethod::kBisection : dl::SearchMethod::kPowerLaw;
     opts.search.lower_end = o.interval;
+    opts.warm_start = !o.cold;
     opts.hierarchy.solve.backend = lmi::parse_backend(o.solver);
     if (o.time_varying || !o.rate.empty() || o.h_min) {
       dl::TimeVaryingQuestion q;
@@ -323,7 +325,8 @@ int run(const Options& o, nlohmann::json& j) {
   }
   j["solver"] = o.solver;
   j["search"] = {{"method", o.method}, {"tolerance", o.tolerance.value_or(p.tolerance)},
-                 {"start_delay", p.start_delay}, {"lower_end", r.lower_end_searched}};
+                 {"start_delay", p.start_delay}, {"lower_end", r.lower_end_searched},
+                 {"warm_start", !o.cold}};
   j["hierarchy"] = nlohmann::json::array();
   for (std::size_t i = 0; i < r.rows.size(); ++i) {
     const dl::HierarchyRow& row = r.rows[i];
@@ -395,6 +398,9 @@ void register_delay(CLI::App& app) {
   cmd->add_option("--method", o->method, "power-law (default) or bisection")
       ->check(CLI::IsMember({"power-law", "bisection"}));
   cmd->add_flag("--compare", o->compare, "Also run the other search and print its SDP counts");
+  cmd->add_flag("--cold", o->cold,
+                "Search every order from the file's start delay (by default an order starts from "
+                "the lower orders' bounds and first tries the exact margin)");
   cmd->add_flag("--interval", o->interval,
                 "Also search the smallest certified delay (automatic when A + sum A_i is not "
                 "Hurwitz)");

@@ -57,6 +57,32 @@ TEST_F(DelayCliTest, Benchmark1) {
   EXPECT_NE(read(dir_ / "stdout").find("6.1725"), std::string::npos);
 }
 
+TEST_F(DelayCliTest, ColdSearchNeedsMoreSdpsForTheSameBounds) {
+  const auto command = [&](const char* json_name, const char* extra) {
+    std::string c = "delay '";
+    c.append((kData / "seuret2015_example1.toml").string());
+    c.append("' --orders 1,2,3 --quiet --json '");
+    c.append((dir_ / json_name).string());
+    c.append("' ");
+    c.append(extra);
+    return c;
+  };
+  ASSERT_EQ(run(command("warm.json", "")), 0) << read(dir_ / "stderr");
+  ASSERT_EQ(run(command("cold.json", "--cold")), 0) << read(dir_ / "stderr");
+  const nlohmann::json warm = json("warm.json"), cold = json("cold.json");
+  EXPECT_TRUE(warm.at("search").at("warm_start").get<bool>());
+  EXPECT_FALSE(cold.at("search").at("warm_start").get<bool>());
+  int warm_sdps = 0, cold_sdps = 0;
+  for (std::size_t i = 0; i < 3; ++i) {
+    const double w = warm.at("hierarchy")[i].at("max_delay").get<double>();
+    const double c = cold.at("hierarchy")[i].at("max_delay").get<double>();
+    EXPECT_NEAR(w, c, 2e-4 * c);
+    warm_sdps += warm.at("hierarchy")[i].at("sdps").get<int>();
+    cold_sdps += cold.at("hierarchy")[i].at("sdps").get<int>();
+  }
+  EXPECT_LT(warm_sdps, cold_sdps);
+}
+
 TEST_F(DelayCliTest, DelayIndependent) {
   const fs::path f = write("indep.toml",
                            "[system]\nA = [[-2.0, 0.0], [0.0, -3.0]]\nAd = [[0.5, 0.0], [0.0, 1.0]]\n"

@@ -91,6 +91,8 @@ double Bracket::next(double delta) const {
     // The zero of the chord through (a, t*(a)) and (b, t*(b)), both possibly halved.
     const double r = a - fa_ * (b - a) / (*fb_ - fa_);
     x = r + (last_end_ > 0 ? towards_b : -towards_b);
+  } else if (last_end_ < 0) {
+    return x;  // the model's last prediction failed: it cannot be trusted before new data
   } else if (const std::optional<double> r = predicted_bound(history_, b)) {
     x = *r + towards_b;
   }

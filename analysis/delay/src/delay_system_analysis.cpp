@@ -29,6 +29,27 @@ void judge(HierarchyRow& row, const DelaySystemReport& out) {
   }
 }
 
+// What the search of order N may start from: the certified ends of the lower orders (the
+// hierarchy is nested: order N feasible at h implies order N + 1 feasible at h) and the ends of
+// the exact interval that holds the start delay, where no sound test certifies.
+SearchSettings::Hints known_before(int order, const DelaySystemReport& out) {
+  SearchSettings::Hints k;
+  for (const HierarchyRow& row : out.rows) {
+    if (row.bound.order >= order || row.outside_exact) continue;
+    if (const std::optional<double>& c = row.bound.upper.certified)
+      k.certified_above = std::max(k.certified_above.value_or(*c), *c);
+    if (row.bound.lower && row.bound.lower->certified) {
+      const double c = *row.bound.lower->certified;
+      k.certified_below = std::min(k.certified_below.value_or(c), c);
+    }
+  }
+  if (out.explored_interval) {
+    k.fails_above = out.explored_interval->upper;
+    if (out.explored_interval->lower > 0) k.fails_below = out.explored_interval->lower;
+  }
+  return k;
+}
+
 }  // namespace
 
 DelaySystemReport analyse_delay_system(const LinearDelaySystem& system,
@@ -67,6 +88,7 @@ DelaySystemReport analyse_delay_system(const LinearDelaySystem& system,
   }
   for (const int N : options.orders) {
     HierarchyRow row;
+    search.hints = options.warm_start ? known_before(N, out) : SearchSettings::Hints{};
     row.bound = hierarchy_max_delay(
         system, N, options.hierarchy, search,
         [&](const SearchStep& s) {

@@ -1,5 +1,6 @@
 // The certified-delay search of analysis/delay/bessel_legendre_hierarchy.hpp: grow (or shrink)
-// a bracket from the start delay by factors of 2, then narrow it by a safeguarded model-based
+// a bracket from the start delay (or from a delay a weaker test certified, SearchSettings::Hints)
+// by factors of 2 (after trying a delay known to fail, when one is known), then narrow it by a safeguarded model-based
 // step on the verified margins t*(h) of the certified delays (predicted_bound below; bisection
 // when there is no model or the last certified step did not halve the bracket), or by bisection.
 #include <chrono>
@@ -73,18 +74,22 @@ struct Searcher {
   // The verified margin of a certified delay (the secant's data).
   static double value(const HierarchyTest& t) { return t.verified_margin.value_or(0.0); }
 
-  // One end: `up` grows from `start` (certified, margin f_start), otherwise shrinks.
-  SearchEnd end(const HierarchyTest& start, bool up) {
+  // One end: `up` grows from `start` (certified, margin f_start), otherwise shrinks; the first
+  // trial is `first_trial` when it lies beyond the start and within the limit.
+  SearchEnd end(const HierarchyTest& start, bool up, std::optional<double> first_trial) {
     SearchEnd e;
     e.certified = start.delay;
     e.at_certified = start;
     const double limit = up ? search.max_delay : search.min_delay;
+    const auto beyond = [&](double x, double a) { return up ? x > a && x <= limit : x < a && x >= limit; };
+    if (first_trial && !beyond(*first_trial, start.delay)) first_trial.reset();
     Bracket bracket(search.method, start.delay, value(start));
     int budget = search.max_sdps;
     for (;;) {
       if (budget-- <= 0) return e;
       const double a = bracket.certified();
-      const double x = up ? std::min(2 * a, limit) : std::max(a / 2, limit);
+      double x = up ? std::min(2 * a, limit) : std::max(a / 2, limit);
+      if (first_trial) x = *std::exchange(first_trial, std::nullopt);
       HierarchyTest t = run(x, SearchPhase::kExpand);
       if (t.feasible) {
         bracket.certify(x, value(t));
@@ -135,9 +140,32 @@ HierarchyBound max_certified_delay(const std::function<HierarchyTest(double)>& t
   out.order = order;
   out.method = search.method;
   Searcher s{test, search, progress, out};
-  const HierarchyTest start = s.run(search.start_delay, SearchPhase::kStart);
-  out.certified_at_start = start.feasible;
-  if (!start.feasible) {
+  const SearchSettings::Hints& hints = search.hints;
+  // Each end starts from the delay certified by a weaker test when there is one (and it is
+  // certified here too), otherwise from start_delay.
+  std::optional<HierarchyTest> start_above, start_below;
+  if (hints.certified_above && *hints.certified_above > search.start_delay &&
+      *hints.certified_above < search.max_delay) {
+    start_above = s.run(*hints.certified_above, SearchPhase::kStart);
+    if (!start_above->feasible) start_above.reset();
+  }
+  if (search.lower_end && hints.certified_below && *hints.certified_below < search.start_delay &&
+      *hints.certified_below > search.min_delay) {
+    start_below = s.run(*hints.certified_below, SearchPhase::kStart);
+    if (!start_below->feasible) start_below.reset();
+  }
+  std::optional<HierarchyTest> plain;
+  if (!start_above || (search.lower_end && !start_below)) {
+    plain = s.run(search.start_delay, SearchPhase::kStart);
+    if (plain->feasible) {
+      if (!start_above) start_above = plain;
+      if (!start_below) start_below = plain;
+    }
+  }
+  if (start_above && !start_below) start_below = start_above;
+  out.certified_at_start = start_above.has_value();
+  if (!start_above) {
+    const HierarchyTest& start = *plain;
     out.upper.failed = search.start_delay;
     out.message = fmt::format("not certified at the start delay {:.6g} ({}, margin {})",
                               search.start_delay, lmi::to_string(start.status),
@@ -145,8 +173,8 @@ HierarchyBound max_certified_delay(const std::function<HierarchyTest(double)>& t
                                                     : std::string("none"));
     return out;
   }
-  out.upper = s.end(start, true);
-  if (search.lower_end) out.lower = s.end(start, false);
+  out.upper = s.end(*start_above, true, hints.fails_above);
+  if (search.lower_end) out.lower = s.end(*start_below, false, hints.fails_below);
   const auto describe = [](const SearchEnd& e, const char* which) {
     if (e.at_limit) return fmt::format("{}: certified up to the limit {:.6g}", which, *e.certified);
     if (!e.converged) return fmt::format("{}: stopped at the SDP budget", which);

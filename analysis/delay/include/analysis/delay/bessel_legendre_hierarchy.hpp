@@ -92,6 +92,19 @@ struct SearchSettings {
   /// delay to be stable: A + Ad not Hurwitz).
   bool lower_end = false;
   int max_sdps = 80;  // per end
+  /// What is known before the search (delay_system_analysis.hpp fills it; every entry
+  /// optional). Delays a weaker test certified — the lower orders of the hierarchy, since the
+  /// order-N LMI feasible at h implies the order-(N+1) LMI feasible at h — where an end starts
+  /// instead of start_delay (start_delay again when such a start is not certified); and delays
+  /// where every sound test fails — the ends of the exact stability interval — tried first
+  /// instead of the doubling.
+  struct Hints {
+    std::optional<double> certified_above;  // start of the upper end (> start_delay)
+    std::optional<double> certified_below;  // start of the lower end (< start_delay)
+    std::optional<double> fails_above;      // first trial above the upper end's start
+    std::optional<double> fails_below;      // first trial below the lower end's start
+  };
+  Hints hints;
   /// Throws InvalidDelaySystem unless 0 < min_delay ≤ start_delay < max_delay, 0 < tolerance < 1
   /// and max_sdps ≥ 1.
   void validate() const;

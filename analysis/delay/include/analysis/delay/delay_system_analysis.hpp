@@ -32,6 +32,10 @@ struct DelaySystemOptions {
   ExactSettings exact;
   /// Also solve the delay-independent LMI (delay_independent.hpp) when A + Ad is Hurwitz.
   bool delay_independent_test = true;
+  /// Start each order's search from what is known (SearchSettings::Hints): the certified ends
+  /// of the lower orders already searched, and the ends of the exact stability interval (one
+  /// delay) as the first trials beyond them. Off: every order searches from start_delay.
+  bool warm_start = true;
   /// Also search the time-varying bound (one delay only; the search starts at
   /// search.start_delay, which must exceed h_min).
   std::optional<TimeVaryingQuestion> time_varying;
