@@ -201,23 +201,26 @@ int run(const Options& o, nlohmann::json& j) {
       fmt::print("{} delays h_i = c·nominal_i, nominal = ({}): the bounds below are scales c\n",
                  p.system.delays.size(), nominal);
     }
-    if (ex.outcome == dl::ExactOutcome::kSeveralDelays) {
+    const char* var = scaled ? "c" : "h";
+    if (ex.outcome == dl::ExactOutcome::kIncommensurateDelays ||
+        ex.outcome == dl::ExactOutcome::kPencilTooLarge) {
       fmt::print("exact ({}): not computed\n", dl::to_string(ex.outcome));
     } else {
-      fmt::print("exact ({}): unstable roots at h = 0+: {}; {}\n", dl::to_string(ex.outcome),
-                 ex.unstable_at_zero,
+      fmt::print("exact ({}): unstable roots at {} = 0+: {}; {}\n", dl::to_string(ex.outcome),
+                 var, ex.unstable_at_zero,
                  ex.delay_independent
                      ? std::string("no crossing: stable for every delay")
-                     : fmt::format("delay margin {}", fmt_opt(ex.delay_margin, "none")));
+                     : fmt::format("{} {}", scaled ? "margin of the scale" : "delay margin",
+                                   fmt_opt(ex.delay_margin, "none")));
     }
     for (const dl::StabilityInterval& iv : ex.stability_intervals) {
-      fmt::print("  stable for h in ({:.6f}, {})\n", iv.lower,
+      fmt::print("  stable for {} in ({:.6f}, {})\n", var, iv.lower,
                  iv.upper ? fmt::format("{:.6f}", *iv.upper) : std::string("inf"));
     }
     std::size_t shown = 0;
     for (const dl::Crossing& c : ex.crossings) {
       if (c.delay > 3 * (ex.crossings.front().delay + 1) || ++shown > 6) break;
-      fmt::print("  crossing h = {:.6f}  omega = {:.6f}  {}\n", c.delay, c.omega,
+      fmt::print("  crossing {} = {:.6f}  omega = {:.6f}  {}\n", var, c.delay, c.omega,
                  dl::to_string(c.direction));
     }
     if (!ex.note.empty()) fmt::print("  note: {}\n", ex.note);
@@ -299,6 +302,10 @@ int run(const Options& o, nlohmann::json& j) {
   j["delay_margin"] = opt(ex.delay_margin);
   j["delay_independent"] = ex.delay_independent;
   j["delay_cap"] = ex.delay_cap;
+  if (scaled) {
+    j["base_delay"] = ex.base_delay;  // nominal_i = multiples_i·base_delay
+    j["multiples"] = ex.multiples;
+  }
   j["crossings"] = nlohmann::json::array();
   for (const dl::Crossing& c : ex.crossings) {
     j["crossings"].push_back({{"delay", c.delay},

@@ -136,13 +136,24 @@ TEST(DelayCrossings, InvalidInput) {
   s.A(0, 1) = std::nan("");
   EXPECT_THROW((void)dl::exact_delay_analysis(s), dl::InvalidDelaySystem);
   s = system2({-2, 0, 0, -0.9}, {-1, 0, -1, -1});
+  // A second delay with a zero matrix: the same margin along the ray h = (c, 2c).
   s.delays.push_back({MatrixXd::Zero(2, 2), 2.0});
-  // Several delays: not analysed, and no margin is claimed.
+  const dl::ExactReport zero_term = dl::exact_delay_analysis(s);
+  ASSERT_EQ(zero_term.outcome, dl::ExactOutcome::kDecided) << zero_term.note;
+  ASSERT_TRUE(zero_term.delay_margin.has_value());
+  EXPECT_NEAR(*zero_term.delay_margin, 6.17258, 1e-5);
+  // Incommensurate nominal delays (1 and √2): not analysed, and no margin is claimed.
+  s.delays[1] = {0.1 * MatrixXd::Identity(2, 2), std::sqrt(2.0)};
   const dl::ExactReport several = dl::exact_delay_analysis(s);
-  EXPECT_EQ(several.outcome, dl::ExactOutcome::kSeveralDelays);
+  EXPECT_EQ(several.outcome, dl::ExactOutcome::kIncommensurateDelays);
   EXPECT_FALSE(several.delay_margin.has_value());
   EXPECT_FALSE(several.delay_independent);
   EXPECT_TRUE(several.stability_intervals.empty());
+  // Commensurate, but the pencil is over the limit: not analysed either.
+  s.delays[1].nominal = 11.0;
+  dl::ExactSettings small;
+  small.max_pencil_order = 64;
+  EXPECT_EQ(dl::exact_delay_analysis(s, small).outcome, dl::ExactOutcome::kPencilTooLarge);
 }
 
 TEST(DelayCrossings, ZeroRootAtAllDelays) {

@@ -2,7 +2,10 @@
 // equal delays are one delay with the matrices added, a system stable for all delays is
 // certified up to the cap, and a two-delay system's certified scale never exceeds the exact
 // one found from the delayed spectrum along the ray (analysis/receptance/spectrum.hpp).
+#include <algorithm>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -88,9 +91,58 @@ TEST(SeveralDelays, NeverAboveTheDelayedSpectrum) {
     previous = *b.upper.certified;
   }
   EXPECT_GT(previous, 0.5 * lo);  // the hierarchy comes close
+  // The exact crossing analysis of the commensurate delays (1 : 2) agrees with the spectrum.
   const dl::DelaySystemReport r = dl::analyse_delay_system(s, {});
-  EXPECT_EQ(r.exact.outcome, dl::ExactOutcome::kSeveralDelays);
+  ASSERT_EQ(r.exact.outcome, dl::ExactOutcome::kDecided) << r.exact.note;
+  ASSERT_TRUE(r.exact.delay_margin.has_value());
+  EXPECT_NEAR(*r.exact.delay_margin, lo, 2e-6 * lo);
+  EXPECT_EQ(r.exact.multiples, (std::vector<int>{1, 2}));
   EXPECT_FALSE(r.rows.empty());
+  for (const dl::HierarchyRow& row : r.rows) EXPECT_FALSE(row.outside_exact);
+}
+
+// Commensurate delays with nominal values 2 and 3 (τ = 1): just inside each exact stability
+// interval the rightmost root of the delayed spectrum (analysis/receptance/spectrum.hpp, a
+// second-order loop with delayed velocity and position feedback) is in the left half plane,
+// just outside it in the right one.
+bool loop_stable(double c, double kf, double kg) {
+  const rc::SecondOrderSystem plant{MatrixXd::Identity(1, 1), MatrixXd::Constant(1, 1, 0.4),
+                                    MatrixXd::Constant(1, 1, 2.0), Eigen::VectorXd::Ones(1)};
+  Eigen::VectorXd k(2);
+  k << kf, kg;
+  rc::SpectrumSettings near_axis;  // only the rightmost roots matter
+  near_axis.sigma = -0.5;
+  return rc::delayed_spectrum(plant, {c * 2.0, c * 3.0}, k, near_axis).abscissa() < 0;
+}
+
+TEST(SeveralDelays, ExactIntervalsOfACommensurateLoopMatchTheSpectrum) {
+  // ẍ + 0.4ẋ + 2x = kf ẋ(t − 2c) + kg x(t − 3c).
+  for (const auto& [kf, kg] : {std::pair{-0.8, -0.6}, std::pair{-1.2, 0.5}, std::pair{0.3, -1.4}}) {
+    MatrixXd A(2, 2), A1 = MatrixXd::Zero(2, 2), A2 = MatrixXd::Zero(2, 2);
+    A << 0, 1, -2, -0.4;
+    A1(1, 1) = kf;
+    A2(1, 0) = kg;
+    const dl::LinearDelaySystem s{A, {{A1, 2.0}, {A2, 3.0}}};
+    const dl::ExactReport ex = dl::exact_delay_analysis(s);
+    ASSERT_EQ(ex.outcome, dl::ExactOutcome::kDecided) << ex.note;
+    EXPECT_DOUBLE_EQ(ex.base_delay, 1.0);
+    ASSERT_FALSE(ex.stability_intervals.empty());
+    RecordProperty("intervals", static_cast<int>(ex.stability_intervals.size()));
+    for (std::size_t i = 0; i < std::min<std::size_t>(2, ex.stability_intervals.size()); ++i) {
+      const dl::StabilityInterval& iv = ex.stability_intervals[i];
+      if (!iv.upper || *iv.upper >= ex.delay_cap) continue;
+      const double lo = iv.lower, hi = *iv.upper;
+      const double d = 1e-4 * hi;
+      if (lo > 0) {
+        EXPECT_FALSE(loop_stable(lo - d, kf, kg)) << "below " << lo;
+        EXPECT_TRUE(loop_stable(lo + d, kf, kg)) << "above " << lo;
+      } else {
+        EXPECT_TRUE(loop_stable(0.5 * hi, kf, kg));
+      }
+      EXPECT_TRUE(loop_stable(hi - d, kf, kg)) << "below " << hi;
+      EXPECT_FALSE(loop_stable(hi + d, kf, kg)) << "above " << hi;
+    }
+  }
 }
 
 }  // namespace

@@ -117,7 +117,7 @@ TEST_F(DelayCliTest, BadInputIsExit2) {
 
 TEST_F(DelayCliTest, TwoDelaysScaleTogether) {
   // x' = A x + A1 x(t − c) + A2 x(t − 2c) (the second-order loop of
-  // tests/analysis/several_delays_test.cpp): bounds are scales c, no exact margin is claimed.
+  // tests/analysis/several_delays_test.cpp): bounds are scales c.
   const fs::path f = write("two.toml",
                            "[system]\nA = [[0.0, 1.0], [-1.0, -1.0]]\n"
                            "[[system.delay]]\nmatrix = [[0.0, 0.0], [0.0, -1.5]]\nnominal = 1.0\n"
@@ -128,12 +128,18 @@ TEST_F(DelayCliTest, TwoDelaysScaleTogether) {
   EXPECT_NE(out.find("certified scale c"), std::string::npos) << out;
   const nlohmann::json j = nlohmann::json::parse(out.substr(out.find("{\n")));
   EXPECT_TRUE(j.at("delay_scale").get<bool>());
-  EXPECT_EQ(j.at("exact_outcome"), "several_delays");
-  EXPECT_TRUE(j.at("delay_margin").is_null());
+  // Commensurate delays (1 : 2): the exact margin of the scale, 1.66037 (the delayed spectrum's,
+  // tests/analysis/several_delays_test.cpp).
+  EXPECT_EQ(j.at("exact_outcome"), "decided");
+  EXPECT_NEAR(j.at("delay_margin").get<double>(), 1.66037, 1e-5);
+  EXPECT_EQ(j.at("base_delay").get<double>(), 1.0);
+  EXPECT_EQ(j.at("multiples"), nlohmann::json::parse("[1, 2]"));
   EXPECT_FALSE(j.at("delay_independent").get<bool>());
   const nlohmann::json& row = j.at("hierarchy")[0];
   const double c = row.at("max_delay").get<double>();
   EXPECT_GT(c, 0.05);
+  EXPECT_LT(c, 1.66037);
+  EXPECT_FALSE(row.at("outside_exact").get<bool>());
   EXPECT_DOUBLE_EQ(row.at("delays_at_bound")[1].get<double>(), 2 * c);
 }
 

@@ -59,7 +59,8 @@ nominal = 2.5
   o.orders = {0};
   o.search.max_delay = 20;
   const dl::DelaySystemReport r = dl::analyse_delay_system(p.system, o);
-  EXPECT_EQ(r.exact.outcome, dl::ExactOutcome::kSeveralDelays);
+  EXPECT_EQ(r.exact.outcome, dl::ExactOutcome::kDecided);  // nominal 1 and 2.5: τ = 0.5
+  EXPECT_TRUE(r.exact.delay_independent) << r.exact.note;
   ASSERT_TRUE(r.delay_independent_lmi.has_value());
   EXPECT_TRUE(r.delay_independent_lmi->proved_feasible);
   ASSERT_EQ(r.rows.size(), 1u);

@@ -3,6 +3,9 @@
 #include <cmath>
 #include <complex>
 #include <numbers>
+#include <optional>
+#include <utility>
+#include <vector>
 
 #include <Eigen/Dense>
 #include <Eigen/Eigenvalues>
@@ -34,12 +37,21 @@ double wrap_phase(double a) {
   return t;
 }
 
-// M(jω, θ) = jωI − A − Ad e^{−jθ} (θ = ωh mod 2π).
-MatrixXcd characteristic(const MatrixXd& A, const MatrixXd& Ad, double omega, double theta) {
-  const Index n = A.rows();
+// The delays as integer multiples of one base delay: h_i = c·k_i·τ (τ = 1 and k = 1 for one
+// delay, whose nominal value is not used). Terms with nominal 0 are part of A.
+struct Commensurate {
+  MatrixXd A;                         // A plus the terms without delay
+  std::vector<std::pair<int, MatrixXd>> terms;  // (k_i ≥ 1, A_i)
+  double tau = 1;
+  int degree = 1;  // max k_i
+};
+
+// M(jω, θ) = jωI − A − Σ A_i e^{−j k_i θ} (θ = ωcτ mod 2π).
+MatrixXcd characteristic(const Commensurate& sys, double omega, double theta) {
+  const Index n = sys.A.rows();
   MatrixXcd M = cd(0, omega) * MatrixXcd::Identity(n, n);
-  M -= A.cast<cd>();
-  M -= std::exp(cd(0, -theta)) * Ad.cast<cd>();
+  M -= sys.A.cast<cd>();
+  for (const auto& [k, Ai] : sys.terms) M -= std::exp(cd(0, -k * theta)) * Ai.cast<cd>();
   return M;
 }
 
@@ -50,15 +62,17 @@ double sigma_min(const MatrixXcd& M) {
 // Newton's method on det M(jω, θ) = 0 in the two real unknowns (ω, θ): with g_x = tr(M⁻¹∂M/∂x),
 // the step solves g_ω dω + g_θ dθ = −1 (real and imaginary parts). Keeps the start if it does
 // not improve σmin.
-void refine(const MatrixXd& A, const MatrixXd& Ad, double& omega, double& theta) {
-  const Index n = A.rows();
+void refine(const Commensurate& sys, double& omega, double& theta) {
+  const Index n = sys.A.rows();
   double w = omega, t = theta;
-  const double start = sigma_min(characteristic(A, Ad, omega, theta));
+  const double start = sigma_min(characteristic(sys, omega, theta));
   for (int it = 0; it < 30; ++it) {
-    const MatrixXcd M = characteristic(A, Ad, w, t);
+    const MatrixXcd M = characteristic(sys, w, t);
     const Eigen::PartialPivLU<MatrixXcd> lu(M);
+    MatrixXcd dM_dt = MatrixXcd::Zero(n, n);  // ∂M/∂θ = Σ j k_i A_i e^{−j k_i θ}
+    for (const auto& [k, Ai] : sys.terms) dM_dt += cd(0, k) * std::exp(cd(0, -k * t)) * Ai.cast<cd>();
     const cd g_w = lu.solve(cd(0, 1) * MatrixXcd::Identity(n, n)).trace();
-    const cd g_t = lu.solve(cd(0, 1) * std::exp(cd(0, -t)) * Ad.cast<cd>()).trace();
+    const cd g_t = lu.solve(dM_dt).trace();
     Eigen::Matrix2d J;
     J << g_w.real(), g_t.real(), g_w.imag(), g_t.imag();
     const Eigen::Vector2d d = J.fullPivLu().solve(Eigen::Vector2d(-1, 0));
@@ -68,7 +82,7 @@ void refine(const MatrixXd& A, const MatrixXd& Ad, double& omega, double& theta)
     if (std::abs(d(0)) <= 1e-15 * (1 + std::abs(w)) && std::abs(d(1)) <= 1e-15) break;
   }
   if (std::isfinite(w) && w > 0 && std::isfinite(t) &&
-      sigma_min(characteristic(A, Ad, w, wrap_phase(t))) <= start) {
+      sigma_min(characteristic(sys, w, wrap_phase(t))) <= start) {
     omega = w;
     theta = wrap_phase(t);
   }
@@ -85,23 +99,34 @@ double phase_distance(double a, double b) {
   return std::min(d, kTwoPi - d);
 }
 
-// The frequencies ω > 0 and phases θ at which jω is a root for h ≡ θ/ω (mod 2π/ω).
-std::vector<Family> families(const MatrixXd& A, const MatrixXd& Ad, const ExactSettings& st,
+// The frequencies ω > 0 and phases θ at which jω is a root for c ≡ θ/(ωτ) (mod 2π/(ωτ)).
+// jω is an eigenvalue of A(z) = A + Σ A_i z^{k_i} with z = e^{−jθ} on the unit circle, and −jω
+// one of A(1/z), so A(z) ⊕ A(1/z) is singular: P(z) = Σ_d C_d z^d with
+// C_q = A ⊗ I + I ⊗ A, C_{q+k_i} += A_i ⊗ I, C_{q−k_i} += I ⊗ A_i (q the degree), a matrix
+// polynomial of degree 2q and size n², linearised to a 2q·n² generalised eigenproblem
+// (companion form; Eigen's QZ, so a singular leading matrix only gives infinite eigenvalues).
+std::vector<Family> families(const Commensurate& sys, const ExactSettings& st,
                              bool& singular_pencil) {
+  const MatrixXd& A = sys.A;
   const Index n = A.rows(), m = n * n;
+  const int q = sys.degree, D = 2 * q;
   const MatrixXd I = MatrixXd::Identity(n, n);
-  const MatrixXd M2 = kron(Ad, I), M1 = kron(A, I) + kron(I, A), M0 = kron(I, Ad);
-  MatrixXd L = MatrixXd::Zero(2 * m, 2 * m), R = MatrixXd::Zero(2 * m, 2 * m);
-  L.topRightCorner(m, m).setIdentity();
-  L.bottomLeftCorner(m, m) = -M0;
-  L.bottomRightCorner(m, m) = -M1;
-  R.topLeftCorner(m, m).setIdentity();
-  R.bottomRightCorner(m, m) = M2;
+  std::vector<MatrixXd> C(static_cast<std::size_t>(D + 1), MatrixXd::Zero(m, m));
+  C[static_cast<std::size_t>(q)] = kron(A, I) + kron(I, A);
+  for (const auto& [k, Ai] : sys.terms) {
+    C[static_cast<std::size_t>(q + k)] += kron(Ai, I);
+    C[static_cast<std::size_t>(q - k)] += kron(I, Ai);
+  }
+  // x = [v; zv; …; z^{D−1}v]: z·x_d = x_{d+1} (d < D − 1), z·C_D x_{D−1} = −Σ_{d<D} C_d x_d.
+  MatrixXd L = MatrixXd::Zero(D * m, D * m), R = MatrixXd::Identity(D * m, D * m);
+  for (int d = 0; d + 1 < D; ++d) L.block(d * m, (d + 1) * m, m, m).setIdentity();
+  for (int d = 0; d < D; ++d) L.block((D - 1) * m, d * m, m, m) = -C[static_cast<std::size_t>(d)];
+  R.bottomRightCorner(m, m) = C[static_cast<std::size_t>(D)];
   const Eigen::GeneralizedEigenSolver<MatrixXd> ges(L, R, false);
   const double scale = 1 + L.norm() + R.norm();
   std::vector<Family> out;
   singular_pencil = false;
-  for (Index k = 0; k < 2 * m; ++k) {
+  for (Index k = 0; k < D * m; ++k) {
     const cd alpha = ges.alphas()(k);
     const double beta = ges.betas()(k);
     if (std::abs(alpha) <= 1e-13 * scale && std::abs(beta) <= 1e-13 * scale) {
@@ -112,8 +137,9 @@ std::vector<Family> families(const MatrixXd& A, const MatrixXd& Ad, const ExactS
     cd z = alpha / beta;
     if (!(std::abs(std::abs(z) - 1) <= st.unit_circle_tolerance)) continue;
     z /= std::abs(z);
-    const Eigen::ComplexEigenSolver<MatrixXcd> es(A.cast<cd>() + z * Ad.cast<cd>(), false);
-    const Eigen::VectorXcd lam = es.eigenvalues();
+    MatrixXcd Az = A.cast<cd>();
+    for (const auto& [ki, Ai] : sys.terms) Az += std::pow(z, ki) * Ai.cast<cd>();
+    const Eigen::VectorXcd lam = Eigen::ComplexEigenSolver<MatrixXcd>(Az, false).eigenvalues();
     for (Index i = 0; i < lam.size(); ++i) {
       const double tol = st.axis_tolerance * (1 + std::abs(lam(i)));
       if (!(std::abs(lam(i).real()) <= tol) || !(lam(i).imag() > tol)) continue;
@@ -121,7 +147,7 @@ std::vector<Family> families(const MatrixXd& A, const MatrixXd& Ad, const ExactS
       for (Index j = 0; j < lam.size(); ++j) {
         if (std::abs(lam(j) - cd(0, f.omega)) <= 1e3 * tol) ++f.multiplicity;
       }
-      refine(A, Ad, f.omega, f.theta);
+      refine(sys, f.omega, f.theta);
       const auto same = std::find_if(out.begin(), out.end(), [&](const Family& g) {
         return std::abs(g.omega - f.omega) <= 1e-6 * (1 + f.omega) &&
                phase_distance(g.theta, f.theta) <= 1e-6;
@@ -139,18 +165,62 @@ std::vector<Family> families(const MatrixXd& A, const MatrixXd& Ad, const ExactS
   return out;
 }
 
-// Re ds/dh at s = jω, h: ds/dh = −s v*E u / (v*(I + hE)u), E = Ad e^{−sh}.
-double crossing_rate(const MatrixXd& A, const MatrixXd& Ad, double omega, double theta, double h) {
-  const Index n = A.rows();
-  const MatrixXcd M = characteristic(A, Ad, omega, theta);
+// Re ds/dc at s = jω, scale c: ds/dc = −s v*(Σ k_i τ E_i)u / (v*(I + Σ h_i E_i)u),
+// E_i = A_i e^{−s h_i}, h_i = c k_i τ; u, v the right and left null vectors of M.
+double crossing_rate(const Commensurate& sys, double omega, double theta, double c) {
+  const Index n = sys.A.rows();
+  const MatrixXcd M = characteristic(sys, omega, theta);
   const Eigen::JacobiSVD<MatrixXcd> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
   const Eigen::VectorXcd u = svd.matrixV().col(n - 1);
   const Eigen::VectorXcd v = svd.matrixU().col(n - 1);
-  const MatrixXcd E = std::exp(cd(0, -theta)) * Ad.cast<cd>();
+  MatrixXcd dM_dc = MatrixXcd::Zero(n, n), dM_ds = MatrixXcd::Identity(n, n);
+  for (const auto& [k, Ai] : sys.terms) {
+    const MatrixXcd E = std::exp(cd(0, -k * theta)) * Ai.cast<cd>();
+    dM_dc += (k * sys.tau) * E;
+    dM_ds += (c * k * sys.tau) * E;
+  }
   const cd s(0, omega);
-  const cd num = -s * v.dot(E * u);  // dot() conjugates its first argument: v*·(E u)
-  const cd den = v.dot((MatrixXcd::Identity(n, n) + h * E) * u);
+  const cd num = -s * v.dot(dM_dc * u);  // dot() conjugates its first argument: v*·(E u)
+  const cd den = v.dot(dM_ds * u);
   return (num / den).real();
+}
+
+// The base delay τ and the multiples k_i of the nominal delays (one delay: τ = 1, k = 1), or
+// nullopt when the ratios are not integers up to max_degree (within 1e-9 relative).
+std::optional<Commensurate> commensurate(const LinearDelaySystem& system, int max_degree) {
+  Commensurate c;
+  c.A = system.A;
+  if (system.delays.size() == 1) {
+    c.terms.emplace_back(1, system.delays[0].matrix);
+    return c;
+  }
+  double smallest = HUGE_VAL;
+  for (const DelayTerm& d : system.delays) {
+    if (d.nominal > 0) smallest = std::min(smallest, d.nominal);
+  }
+  for (int div = 1; div <= max_degree; ++div) {
+    const double tau = smallest / div;
+    bool fits = true;
+    int degree = 1;
+    for (const DelayTerm& d : system.delays) {
+      const double k = std::round(d.nominal / tau);
+      fits = fits && std::abs(d.nominal - k * tau) <= 1e-9 * d.nominal && k <= max_degree;
+      degree = std::max(degree, static_cast<int>(k));
+    }
+    if (!fits) continue;
+    c.tau = tau;
+    c.degree = degree;
+    for (const DelayTerm& d : system.delays) {
+      const int k = static_cast<int>(std::round(d.nominal / tau));
+      if (k == 0) {
+        c.A += d.matrix;
+      } else {
+        c.terms.emplace_back(k, d.matrix);
+      }
+    }
+    return c;
+  }
+  return std::nullopt;
 }
 
 }  // namespace
@@ -170,7 +240,8 @@ std::string to_string(ExactOutcome o) {
     case ExactOutcome::kZeroRootAtAllDelays: return "zero_root_at_all_delays";
     case ExactOutcome::kSingularPencil: return "singular_pencil";
     case ExactOutcome::kMarginalAtZero: return "marginal_at_zero";
-    case ExactOutcome::kSeveralDelays: return "several_delays";
+    case ExactOutcome::kIncommensurateDelays: return "incommensurate_delays";
+    case ExactOutcome::kPencilTooLarge: return "pencil_too_large";
   }
   return "?";
 }
@@ -180,64 +251,77 @@ void ExactSettings::validate() const {
     throw InvalidDelaySystem(fmt::format("delay_cap = {}: expected a finite value ≥ 0", delay_cap));
   if (!(unit_circle_tolerance > 0) || !(axis_tolerance > 0))
     throw InvalidDelaySystem("exact analysis tolerances: expected values > 0");
+  if (max_degree < 1 || max_pencil_order < 2)
+    throw InvalidDelaySystem("exact analysis: expected max_degree ≥ 1 and max_pencil_order ≥ 2");
 }
 
 ExactReport exact_delay_analysis(const LinearDelaySystem& system, const ExactSettings& st) {
   system.validate();
   st.validate();
-  if (system.delays.size() != 1) {
-    ExactReport several;
-    several.outcome = ExactOutcome::kSeveralDelays;
-    several.note = fmt::format(
-        "{} delays: the exact crossing analysis covers one delay; no exact margin is reported",
-        system.delays.size());
-    return several;
-  }
-  const MatrixXd& A = system.A;
-  const MatrixXd& Ad = system.delays[0].matrix;
   ExactReport out;
-  const Eigen::VectorXcd lam0 = Eigen::EigenSolver<MatrixXd>(A + Ad, false).eigenvalues();
+  const std::optional<Commensurate> sys = commensurate(system, st.max_degree);
+  if (!sys) {
+    out.outcome = ExactOutcome::kIncommensurateDelays;
+    out.note = fmt::format(
+        "the nominal delays are not integer multiples of one delay up to {} times it: no exact "
+        "margin is reported",
+        st.max_degree);
+    return out;
+  }
+  const Index pencil = 2 * sys->degree * system.order() * system.order();
+  if (pencil > st.max_pencil_order) {
+    out.outcome = ExactOutcome::kPencilTooLarge;
+    out.note = fmt::format(
+        "the delays are multiples up to {} of τ = {:.6g}: the pencil of order {} exceeds {}",
+        sys->degree, sys->tau, pencil, st.max_pencil_order);
+    return out;
+  }
+  const MatrixXd A0 = system.zero_delay_matrix();
+  const Eigen::VectorXcd lam0 = Eigen::EigenSolver<MatrixXd>(A0, false).eigenvalues();
   for (Index i = 0; i < lam0.size(); ++i) {
     const double tol = st.axis_tolerance * (1 + std::abs(lam0(i)));
     if (std::abs(lam0(i)) <= tol) {
       out.outcome = ExactOutcome::kZeroRootAtAllDelays;
-      out.note = "det(A + Ad) = 0: s = 0 is a characteristic root for every delay";
+      out.note = "det(A + Σ A_i) = 0: s = 0 is a characteristic root for every delay";
       return out;
     }
     if (std::abs(lam0(i).real()) <= tol) {
       out.outcome = ExactOutcome::kMarginalAtZero;
-      out.note = fmt::format("A + Ad has the eigenvalue {:.6g}{:+.6g}j on the imaginary axis",
+      out.note = fmt::format("A + Σ A_i has the eigenvalue {:.6g}{:+.6g}j on the imaginary axis",
                              lam0(i).real(), lam0(i).imag());
       return out;
     }
     if (lam0(i).real() > 0) ++out.unstable_at_zero;
   }
   out.stable_at_zero = out.unstable_at_zero == 0;
+  out.base_delay = sys->tau;
+  for (const auto& [k, Ai] : sys->terms) out.multiples.push_back(k);
   bool singular = false;
-  const std::vector<Family> fam = families(A, Ad, st, singular);
+  const std::vector<Family> fam = families(*sys, st, singular);
   if (singular) {
     out.outcome = ExactOutcome::kSingularPencil;
-    out.note = "the pencil z²(Ad⊗I) + z(A⊕A) + I⊗Ad is singular: crossings not decided";
+    out.note = "the pencil of A(z) ⊕ A(1/z) is singular: crossings not decided";
     return out;
   }
   for (const Family& f : fam) out.frequencies.push_back(f.omega);
   double cap = st.delay_cap;
   if (cap == 0) {
-    for (const Family& f : fam) cap = std::max(cap, 10 * (f.theta + kTwoPi) / f.omega);
+    for (const Family& f : fam) cap = std::max(cap, 10 * (f.theta + kTwoPi) / (f.omega * sys->tau));
   }
   out.delay_cap = cap;
-  const double scale = 1 + A.norm() + Ad.norm();
+  double scale = 1 + sys->A.norm();
+  for (const auto& [k, Ai] : sys->terms) scale += Ai.norm();
   for (const Family& f : fam) {
     for (int k = 0;; ++k) {
-      const double h = (f.theta + kTwoPi * k) / f.omega;
+      const double h = (f.theta + kTwoPi * k) / (f.omega * sys->tau);  // the scale c
       if (h > cap) break;
       if (h <= 1e-12) continue;  // θ = 0, k = 0 is h = 0, not a crossing
       Crossing c;
       c.delay = h;
       c.omega = f.omega;
       c.multiplicity = f.multiplicity;
-      c.rate = crossing_rate(A, Ad, f.omega, f.theta, h);
-      c.residual = sigma_min(characteristic(A, Ad, f.omega, f.theta)) / (scale + f.omega);
+      c.rate = crossing_rate(*sys, f.omega, f.theta, h);
+      c.residual = sigma_min(characteristic(*sys, f.omega, f.theta)) / (scale + f.omega);
       const double tangent_tol = 1e-9 * (1 + f.omega);
       c.direction = c.rate > tangent_tol    ? CrossingDirection::kDestabilising
                     : c.rate < -tangent_tol ? CrossingDirection::kStabilising
