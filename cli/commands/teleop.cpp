@@ -335,11 +335,14 @@ int run_doa(const Common& c,
                                  "delta_max >= {:.6f} (omega_bar rounded up)",
                                  *r.delta_max_proved)
                    : std::string("not proved: the LMIs are only numerically verified at the point"));
-    fmt::print("  {}: {} ({}; {:.3f} s)\n",
-               r.certified ? "certified (every LMI re-verified at the point)" : "NOT certified",
-               lmi::to_string(r.status),
-               r.message,
-               r.solve_seconds);
+    fmt::print("  {}; solver status {} ({}; {:.3f} s)\n",
+               r.certified ? "numerically verified (every LMI re-checked at the point)"
+                           : "NOT verified",
+               lmi::to_string(r.status), r.message, r.solve_seconds);
+    if (r.certified && r.status != lmi::Status::kOptimal) {
+      fmt::print("  the solver stopped before its tolerance: the bound holds at the point it "
+                 "returned, which may fall short of the SDP's optimum\n");
+    }
   }
   nlohmann::json j;
   j["delay"] = d;

@@ -475,9 +475,13 @@ Result solve_once(const Problem& problem,
         r.message += "; the last iterate satisfies every constraint";
       } else {
         r.status = Status::kSolverFailure;
-        if (ysdp)
+        if (ysdp && all_ok) {
+          r.message += "; the last iterate satisfies every constraint (its objective is not "
+                       "proved optimal)";
+        } else if (ysdp) {
           r.message +=
               (r.message.empty() ? "" : "; at the last iterate: ") + violation_message(r.checks);
+        }
       }
       break;
   }
