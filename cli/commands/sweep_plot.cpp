@@ -98,6 +98,17 @@ std::string quote(const std::string& s) {  // a gnuplot '…' string
   return out + "'";
 }
 
+// gnuplot's `plot a, b, …` line; with nothing known an empty frame (gnuplot needs one element).
+std::string plot_command(const std::vector<std::string>& parts) {
+  if (parts.empty()) return "plot NaN notitle\n";
+  std::string s = "plot ";
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    if (i > 0) s += ", ";
+    s += parts[i];
+  }
+  return s + "\n";
+}
+
 PlotResult plot_map(const sweep::SweepSpec& spec, const Grid& g, const PlotTerminal& term,
                     const std::string& keep_dir) {
   const std::vector<double>& xs = spec.axes[0].values;
@@ -155,14 +166,7 @@ PlotResult plot_map(const sweep::SweepSpec& spec, const Grid& g, const PlotTermi
               "with points pt 6 ps 2 lc rgb 'black' notitle",
               gnuplot_path(dir / "marks.dat")));
         }
-        // Nothing known: an empty frame (gnuplot needs one plot element).
-        if (parts.empty()) parts.emplace_back("NaN notitle");
-        s += "plot ";
-        for (std::size_t i = 0; i < parts.size(); ++i) {
-          if (i > 0) s += ", ";
-          s += parts[i];
-        }
-        return s + "\n";
+        return s + plot_command(parts);
       },
       keep_dir);
 }
@@ -211,13 +215,7 @@ PlotResult plot_line(const sweep::SweepSpec& spec, const Grid& g, const PlotTerm
               "{} using 1:({}) with points pt 2 ps 1.5 lc rgb 'gray40' title 'no certificate or error'",
               gnuplot_path(dir / "missing.dat"), number(g.log_scale() ? g.low : std::min(0.0, g.low))));
         }
-        if (parts.empty()) parts.emplace_back("NaN notitle");
-        s += "plot ";
-        for (std::size_t i = 0; i < parts.size(); ++i) {
-          if (i > 0) s += ", ";
-          s += parts[i];
-        }
-        return s + "\n";
+        return s + plot_command(parts);
       },
       keep_dir);
 }
