@@ -110,4 +110,26 @@ TEST(WarmSearch, TheHierarchyOfBenchmark1NeedsFewerSdpsAndGivesTheSameBounds) {
   EXPECT_LT(warm_sdps, 0.75 * cold_sdps);
 }
 
+TEST(WarmSearch, OrdersAreSearchedFromTheLowestAndReportedAsGiven) {
+  MatrixXd A(2, 2), Ad(2, 2);
+  A << -2, 0, 0, -0.9;
+  Ad << -1, 0, -1, -1;
+  const dl::LinearDelaySystem sys{A, {{Ad, 1.0}}};
+  dl::DelaySystemOptions o;
+  o.orders = {2, 0};
+  o.delay_independent_test = false;
+  o.search.lower_end = true;  // stable at h = 0: the lower end is the cap min_delay
+  const dl::DelaySystemReport r = dl::analyse_delay_system(sys, o);
+  ASSERT_EQ(r.rows.size(), 2u);
+  EXPECT_EQ(r.rows[0].bound.order, 2);
+  EXPECT_EQ(r.rows[1].bound.order, 0);
+  const dl::HierarchyBound& n2 = r.rows[0].bound;
+  ASSERT_TRUE(n2.lower && n2.lower->at_limit);
+  // N = 2 started both ends from N = 0's: its first SDPs are at N = 0's certified ends.
+  EXPECT_EQ(n2.steps[0].delay, *r.rows[1].bound.upper.certified);
+  EXPECT_EQ(n2.steps[1].delay, o.search.min_delay);
+  EXPECT_TRUE(n2.steps[1].feasible);
+  EXPECT_LT(n2.sdps, r.rows[1].bound.sdps);
+}
+
 }  // namespace

@@ -1,4 +1,6 @@
+#include <algorithm>
 #include <chrono>
+#include <vector>
 
 #include <Eigen/Eigenvalues>
 #include <fmt/format.h>
@@ -86,7 +88,11 @@ DelaySystemReport analyse_delay_system(const LinearDelaySystem& system,
   if (options.delay_independent_test && lam.real().maxCoeff() < 0) {
     out.delay_independent_lmi = test_delay_independent(system, options.hierarchy);
   }
-  for (const int N : options.orders) {
+  // The orders are searched from the lowest (each starts from the ones below) and reported in
+  // the order given.
+  std::vector<int> ascending = options.orders;
+  std::sort(ascending.begin(), ascending.end());
+  for (const int N : ascending) {
     HierarchyRow row;
     search.hints = options.warm_start ? known_before(N, out) : SearchSettings::Hints{};
     row.bound = hierarchy_max_delay(
@@ -97,6 +103,12 @@ DelaySystemReport analyse_delay_system(const LinearDelaySystem& system,
     judge(row, out);
     out.rows.push_back(std::move(row));
   }
+  std::vector<HierarchyRow> given;
+  for (const int N : options.orders) {
+    given.push_back(*std::find_if(out.rows.begin(), out.rows.end(),
+                                  [&](const HierarchyRow& r) { return r.bound.order == N; }));
+  }
+  out.rows = std::move(given);
   if (options.time_varying) {
     SearchSettings tv = options.search;
     tv.lower_end = false;

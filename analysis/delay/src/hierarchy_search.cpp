@@ -81,7 +81,13 @@ struct Searcher {
     e.certified = start.delay;
     e.at_certified = start;
     const double limit = up ? search.max_delay : search.min_delay;
-    const auto beyond = [&](double x, double a) { return up ? x > a && x <= limit : x < a && x >= limit; };
+    if (start.delay == limit) {  // a start at the cap (from a weaker test's end at the cap)
+      e.at_limit = true;
+      return e;
+    }
+    const auto beyond = [&](double x, double a) {
+      return up ? x > a && x <= limit : x < a && x >= limit;
+    };
     if (first_trial && !beyond(*first_trial, start.delay)) first_trial.reset();
     Bracket bracket(search.method, start.delay, value(start));
     int budget = search.max_sdps;
@@ -145,12 +151,12 @@ HierarchyBound max_certified_delay(const std::function<HierarchyTest(double)>& t
   // certified here too), otherwise from start_delay.
   std::optional<HierarchyTest> start_above, start_below;
   if (hints.certified_above && *hints.certified_above > search.start_delay &&
-      *hints.certified_above < search.max_delay) {
+      *hints.certified_above <= search.max_delay) {
     start_above = s.run(*hints.certified_above, SearchPhase::kStart);
     if (!start_above->feasible) start_above.reset();
   }
   if (search.lower_end && hints.certified_below && *hints.certified_below < search.start_delay &&
-      *hints.certified_below > search.min_delay) {
+      *hints.certified_below >= search.min_delay) {
     start_below = s.run(*hints.certified_below, SearchPhase::kStart);
     if (!start_below->feasible) start_below.reset();
   }
