@@ -45,6 +45,7 @@ struct Overrides {
   bool ms_constraint = false;
   bool delay_scale = true;  // also compute the certified delay-scale interval (docs/lmi-placement.md §3.7)
   std::string solver;  // overrides placement.solver
+  std::string verdict = "proved";  // what decides the decay-rate searches: proved or numeric
 };
 
 std::optional<pl::LegendreOrders> parse_orders(const std::string& text) {
@@ -57,6 +58,23 @@ std::optional<pl::LegendreOrders> parse_orders(const std::string& text) {
 }
 
 std::string show_orders(const pl::LegendreOrders& o) { return fmt::format("({},{})", o.n1, o.n2); }
+
+std::string show_alpha(const std::optional<double>& a) {
+  return a ? fmt::format("{:.4f} 1/s", *a) : std::string("none");
+}
+
+json opt(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+
+// The proof of docs/lmi-placement.md §3.5 at an analysis' point, in one line.
+std::string proof_line(const pl::AnalysisReport& r) {
+  if (r.proved()) {
+    return fmt::format("proved: lambda_min(-Phi), lambda_min(Ppos) >= {:.3e} for the exact "
+                       "matrices at the solver's point ({:.3f} ms)",
+                       *r.proof.margin,
+                       1e3 * r.proof.seconds);
+  }
+  return fmt::format("not proved (only numerically verified): {}", r.proof.reason);
+}
 
 json root_json(const GainReport& g) {
   if (!g.spectrum || g.spectrum->roots.empty()) return nullptr;
@@ -85,6 +103,7 @@ int run(const std::string& file, const std::string& json_path, const Overrides& 
   o.alpha_goal = ps.alpha_goal;
   o.y_box = ps.y_box;
   o.analysis.solve.backend = lmi::parse_backend(ov.solver.empty() ? ps.solver : ov.solver);
+  o.decay.decide_on = ov.verdict == "numeric" ? pl::Evidence::kNumeric : pl::Evidence::kProved;
   if (!ov.orders.empty()) {
     if (ov.orders == "auto") {
       o.orders.reset();
@@ -197,14 +216,18 @@ int run(const std::string& file, const std::string& json_path, const Overrides& 
                "= {:.3e}, lambda_min(Ppos) = {:.3e})\n",
                s.alpha,
                show_orders(s.orders),
-               s.certified ? "CERTIFIED" : "NOT certified",
+               fa.proved()     ? "PROVED"
+               : s.certified   ? "numerically verified (not proved)"
+                               : "NOT verified",
                fa.margin ? fmt::format("{:.3e}", *fa.margin) : std::string("-"),
                fa.certificate.max_eig_phi,
                fa.certificate.min_eig_ppos);
+    fmt::print("  {}\n", proof_line(fa));
     if (s.sharpened_alpha && s.sharpen_orders)
-      fmt::print("  sharpened: alpha*(k) = {:.4f} 1/s at orders {}\n",
+      fmt::print("  sharpened: alpha*(k) = {:.4f} 1/s at orders {} (decided on: {})\n",
                  *s.sharpened_alpha,
-                 show_orders(*s.sharpen_orders));
+                 show_orders(*s.sharpen_orders),
+                 pl::to_string(o.decay.decide_on));
     fmt::print("  certified decay rate {:.4f} vs true -max Re s = {:.4f} (rightmost root {})\n",
                std::max(s.alpha, s.sharpened_alpha.value_or(s.alpha)),
                -abscissa,
@@ -220,7 +243,6 @@ int run(const std::string& file, const std::string& json_path, const Overrides& 
     ao.orders = s.sharpen_orders.value_or(s.orders);
     ao.solve = o.analysis.solve;
     const pl::DelayScaleReport d = pl::certified_delay_scale(*p.plant, p.delays, s.k, ao);
-    const auto opt = [](const std::optional<double>& v) { return v ? json(*v) : json(nullptr); };
     delay_scale = json{{"orders", {ao.orders.n1, ao.orders.n2}},
                        {"certified_at_one", d.certified_at_one},
                        {"lower", opt(d.lower)},
@@ -261,16 +283,28 @@ int run(const std::string& file, const std::string& json_path, const Overrides& 
     const GainReport g = analyse(fmt::format("check k[{}]", i), k, rec, p.delays, a, report, p);
     pl::AnalysisOptions ao;
     ao.orders = s.orders;
-    const pl::DecayRateReport d = pl::max_certified_decay_rate(model, k, ao);
+    const pl::DecayRateReport d = pl::max_certified_decay_rate(model, k, ao, o.decay);
     if (print) {
       fmt::print("\n");
       print_gain(g, ms_target(p));
-      fmt::print("  certified alpha at orders {}: {}\n",
+      fmt::print("  certified alpha at orders {}: {} (decided on: {}; largest alpha tested with a "
+                 "proved certificate {}, with a numerically verified one {}; {} SDPs)\n",
                  show_orders(s.orders),
-                 d.alpha ? fmt::format("{:.4f} 1/s", *d.alpha) : std::string("none"));
+                 show_alpha(d.alpha),
+                 pl::to_string(d.decided_on),
+                 show_alpha(d.alpha_proved),
+                 show_alpha(d.alpha_numeric),
+                 d.sdps);
+      if (d.alpha) fmt::print("  {}\n", proof_line(d.at_alpha));
     }
     json c = gain_json(g);
-    c["certified_alpha"] = d.alpha ? json(*d.alpha) : json(nullptr);
+    c["certified_alpha"] = opt(d.alpha);
+    c["verdict"] = pl::to_string(d.decided_on);
+    c["proved"] = d.alpha && d.at_alpha.proved();
+    c["proved_margin"] = d.alpha ? opt(d.at_alpha.proof.margin) : json(nullptr);
+    c["alpha_proved"] = opt(d.alpha_proved);
+    c["alpha_numeric"] = opt(d.alpha_numeric);
+    c["sdps"] = d.sdps;
     checks.push_back(c);
   }
 
@@ -295,6 +329,10 @@ int run(const std::string& file, const std::string& json_path, const Overrides& 
           "no stability certificate: certified only that every root has Re s < {:.4f}", -s.alpha);
     } else {
       verdict = "no certified design";
+    }
+    if (s.certified) {
+      verdict += fa.proved() ? " (the certificate is proved)"
+                             : " (the certificate is only numerically verified)";
     }
     fmt::print("\nresult: {}\n", verdict);
   }
@@ -325,6 +363,9 @@ int run(const std::string& file, const std::string& json_path, const Overrides& 
            {"certified", s.certified},
            {"certified_stable", certified_stable},
            {"certified_alpha", s.alpha},
+           {"verdict", pl::to_string(o.decay.decide_on)},
+           {"proved", fa.proved()},
+           {"proved_margin", opt(fa.proof.margin)},
            {"sharpened_alpha", s.sharpened_alpha ? json(*s.sharpened_alpha) : json(nullptr)},
            {"margin", fa.margin ? json(*fa.margin) : json(nullptr)},
            {"max_eig_phi", fa.certificate.max_eig_phi},
@@ -376,6 +417,12 @@ void register_place(CLI::App& app) {
   cmd->add_option("--wall-seconds", opts->ov.wall_seconds, "placement.wall_seconds");
   cmd->add_option("--solver", opts->ov.solver, "SDP backend: delaylmi (default), csdp or sdpa");
   cmd->add_flag("--ms-constraint", opts->ov.ms_constraint, "Impose design.Ms in the synthesis");
+  cmd->add_option("--verdict",
+                  opts->ov.verdict,
+                  "what decides the decay-rate searches (alpha*(k0), the sharpening, the [check] "
+                  "gains): proved (default; exact statements about the matrices at the returned "
+                  "point) or numeric (the floating-point certificate)")
+      ->check(CLI::IsMember({"proved", "numeric"}));
   cmd->add_flag("--delay-scale,!--no-delay-scale", opts->ov.delay_scale,
                 "Certified delay-scale interval of the design (spec section 5; on by default)");
   cmd->callback([opts] {

@@ -106,9 +106,10 @@ void delay_point(const std::string& text, const std::string& origin, PointResult
 
 /// `delaylmi place`'s analysis of a fixed gain: the largest decay rate α certified by the
 /// Bessel–Legendre LMIs for the file's first [check] gain, at the file's [placement] orders
-/// ((2,1) for "auto") and with its solver. The certificate is the a-posteriori check of
-/// docs/lmi-placement.md §3.5, in floating point: "numeric".
-void place_point(const std::string& text, const std::string& origin,
+/// ((2,1) for "auto") and with its solver. The search decides on the proof of
+/// docs/lmi-placement.md §3.5 ("proved"), or with verdict = "numeric" on its floating-point
+/// check ("numeric").
+void place_point(const SweepSpec& spec, const std::string& text, const std::string& origin,
                  const std::filesystem::path& base, PointResult& r) {
   namespace pl = analysis::placement;
   const problems::flexarm::ReceptanceProblem p =
@@ -128,11 +129,21 @@ void place_point(const std::string& text, const std::string& origin,
   pl::AnalysisOptions o;
   if (p.placement.orders) o.orders = {(*p.placement.orders)[0], (*p.placement.orders)[1]};
   o.solve.backend = lmi::parse_backend(p.placement.solver);
-  const pl::DecayRateReport d = pl::max_certified_decay_rate(model, k, o);
+  pl::DecayRateOptions search;
+  search.decide_on = spec.numeric_verdict ? pl::Evidence::kNumeric : pl::Evidence::kProved;
+  const pl::DecayRateReport d = pl::max_certified_decay_rate(model, k, o, search);
   r.sdps = d.sdps;
-  r.values = {d.alpha, d.upper, static_cast<double>(o.orders.n1),
-              static_cast<double>(o.orders.n2)};
-  r.certificate = d.alpha ? "numeric" : "none";
+  r.values = {d.alpha,
+              d.alpha_proved,
+              d.alpha_numeric,
+              d.upper,
+              static_cast<double>(o.orders.n1),
+              static_cast<double>(o.orders.n2),
+              d.alpha ? d.at_alpha.proof.margin : std::nullopt};
+  r.certificate = !d.alpha                ? "none"
+                  : d.at_alpha.proved()   ? "proved"
+                  : d.at_alpha.certified() ? "numeric"
+                                           : "none";
   if (!d.alpha) r.error = "no decay rate certified down to the search's limit";
 }
 
@@ -162,7 +173,9 @@ std::vector<std::string> value_columns(Command c) {
     case Command::kTeleopDoa: return {"delta_max", "delta_max_proved", "omega_bar"};
     case Command::kDelay:
       return {"max_delay", "min_delay", "order", "exact_delay_margin", "gap_percent"};
-    case Command::kPlace: return {"certified_alpha", "alpha_not_certified", "order_1", "order_2"};
+    case Command::kPlace:
+      return {"certified_alpha", "alpha_proved", "alpha_numeric", "alpha_not_certified",
+              "order_1", "order_2", "proved_margin"};
   }
   return {};
 }
@@ -189,7 +202,7 @@ PointResult evaluate_point(const SweepSpec& spec, std::size_t index) {
     if (spec.command == Command::kDelay) {
       delay_point(text, origin, r);
     } else if (spec.command == Command::kPlace) {
-      place_point(text, origin, std::filesystem::path(spec.origin).parent_path(), r);
+      place_point(spec, text, origin, std::filesystem::path(spec.origin).parent_path(), r);
     } else {
       const tp::TeleoperationProblem problem = tp::parse_teleoperation(text, origin);
       if (spec.command == Command::kTeleopMaxDelay) {

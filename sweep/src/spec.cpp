@@ -346,8 +346,8 @@ SweepSpec parse_sweep(std::string_view toml_text, std::string_view origin) {
       fail(origin, *v, "sweep.verdict: expected \"proved\" or \"numeric\"");
     }
     spec.numeric_verdict = verdict == "numeric";
-    if (spec.command == Command::kDelay || spec.command == Command::kPlace) {
-      fail(origin, *v, "sweep.verdict: only for the teleop commands");
+    if (spec.command == Command::kDelay) {
+      fail(origin, *v, "sweep.verdict: only for the teleop commands and place");
     }
   }
   const toml::node* axes = s.get("axis");

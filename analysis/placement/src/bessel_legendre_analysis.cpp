@@ -178,11 +178,12 @@ MarginVariables add_margin_variables(lmi::Problem& p, const Layout& L) {
   return v;
 }
 
-void add_margin_constraints(lmi::Problem& p,
-                            const Layout& L,
-                            const MarginVariables& v,
-                            const Expr* slack,
-                            const AnalysisOptions& o) {
+MarginConstraints add_margin_constraints(lmi::Problem& p,
+                                         const Layout& L,
+                                         const MarginVariables& v,
+                                         const Expr* slack,
+                                         const AnalysisOptions& o) {
+  MarginConstraints c;
   std::vector<Expr> S, R;
   for (const auto& x : v.S) S.emplace_back(x);
   for (const auto& x : v.R) R.emplace_back(x);
@@ -191,13 +192,17 @@ void add_margin_constraints(lmi::Problem& p,
   if (slack != nullptr) phi += *slack;
   const Expr ppos = assemble_ppos(L, P, S);
   const auto pdim = static_cast<double>(L.pdim);
+  c.phi = p.constraints().size();
+  c.ppos = c.phi + 1;
   p.add("phi", lmi::times_identity(v.t, L.dim) - phi >= 0.0);     // t I − Φ ⪰ 0
   p.add("ppos", ppos + lmi::times_identity(v.t, L.pdim) >= 0.0);  // Ppos + t I ⪰ 0
   p.add("trace_ppos", lmi::trace(ppos) == pdim);                  // tr(Ppos) = dim(Ppos)
   const double cap = o.trace_cap_factor * pdim;
   for (Index j = 0; j < L.m; ++j) {
     const auto ju = static_cast<std::size_t>(j);
+    c.psd.push_back(p.constraints().size());
     p.add(fmt::format("S{}_psd", j + 1), S[ju] >= 0.0);
+    c.psd.push_back(p.constraints().size());
     p.add(fmt::format("R{}_psd", j + 1), R[ju] >= 0.0);
   }
   for (Index j = 0; j < L.m; ++j) {
@@ -207,6 +212,7 @@ void add_margin_constraints(lmi::Problem& p,
   }
   p.add("t_lower", Expr(v.t) >= o.t_lower_bound);
   p.minimize(v.t);
+  return c;
 }
 
 AnalysisReport margin_report(const lmi::Result& r,
@@ -245,17 +251,20 @@ struct Built {
   lmi::Problem p;
   Layout L;
   detail::MarginVariables v;
+  detail::MarginConstraints c;
 };
 
 Built build(const ScaledModel& model, const VectorXd& k, const AnalysisOptions& o) {
   validate(model, k, o);
-  Built b{lmi::Problem{}, make_layout(model, k, o.orders, o.alpha), {}};
+  Built b{lmi::Problem{}, make_layout(model, k, o.orders, o.alpha), {}, {}};
   b.v = detail::add_margin_variables(b.p, b.L);
-  detail::add_margin_constraints(b.p, b.L, b.v, nullptr, o);
+  b.c = detail::add_margin_constraints(b.p, b.L, b.v, nullptr, o);
   return b;
 }
 
 }  // namespace
+
+const char* to_string(Evidence e) { return e == Evidence::kProved ? "proved" : "numeric"; }
 
 ScaledModel ScaledModel::build(const receptance::SecondOrderSystem& plant,
                                const receptance::Delays& delays,
@@ -302,12 +311,33 @@ AnalysisReport analyse(const ScaledModel& model,
                        const AnalysisOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   const Built b = build(model, k, options);
-  AnalysisReport rep = detail::margin_report(lmi::solve(b.p, options.solve), b.L, b.v, options);
+  const lmi::Result r = lmi::solve(b.p, options.solve);
+  AnalysisReport rep = detail::margin_report(r, b.L, b.v, options);
   if (rep.margin && rep.P.allFinite()) {
     rep.certificate = certify(b.L, rep.P, rep.S, rep.R, options.certificate_rel_tol);
   }
+  // §3.5, proved: only where the floating-point certificate passes (so that a proved
+  // certificate is also a numerically verified one).
+  if (rep.certified()) {
+    rep.proof = detail::prove(b.p, b.c, *r.y, b.v.t, options.proof);
+  } else {
+    rep.proof.reason = "not attempted: the floating-point certificate fails";
+  }
   rep.seconds = seconds_since(t0);
   return rep;
+}
+
+Proof prove_certificate(const ScaledModel& model,
+                        const VectorXd& k,
+                        const AnalysisOptions& options,
+                        const VectorXd& y) {
+  const Built b = build(model, k, options);
+  if (!y.allFinite()) {
+    Proof p;
+    p.reason = "the point is not finite";
+    return p;
+  }
+  return detail::prove(b.p, b.c, y, b.v.t, options.proof);
 }
 
 DecayRateReport max_certified_decay_rate(const ScaledModel& model,
@@ -322,11 +352,17 @@ DecayRateReport max_certified_decay_rate(const ScaledModel& model,
   const auto t0 = std::chrono::steady_clock::now();
   DecayRateReport out;
   AnalysisOptions o = options;
+  out.decided_on = search.decide_on;
+  const auto raise = [](std::optional<double>& best, double alpha) {
+    if (!best || alpha > *best) best = alpha;
+  };
   auto test = [&](double alpha) {
     o.alpha = alpha;
     AnalysisReport r = analyse(model, k, o);
     ++out.sdps;
-    if (r.certified()) {
+    if (r.proved()) raise(out.alpha_proved, alpha);
+    if (r.certified()) raise(out.alpha_numeric, alpha);
+    if (r.accepted(search.decide_on)) {
       out.alpha = alpha;
       out.at_alpha = std::move(r);
       return true;

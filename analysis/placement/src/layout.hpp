@@ -67,14 +67,30 @@ struct MarginVariables {
 };
 MarginVariables add_margin_variables(lmi::Problem& p, const Layout& L);
 
+/// The indices (in Problem::constraints()) of the conditions of the theorem among the
+/// constraints of §3.4: "phi" (t I − Φ ⪰ 0), "ppos" (Ppos + t I ⪰ 0) and S_j, R_j ⪰ 0.
+struct MarginConstraints {
+  std::size_t phi = 0;
+  std::size_t ppos = 0;
+  std::vector<std::size_t> psd;
+};
+
 /// §3.4 on layout L: t I − (Φ + slack) ⪰ 0, Ppos + t I ⪰ 0, tr(Ppos) = dim(Ppos), S_j, R_j ⪰ 0,
 /// trace caps, t ≥ t_lower_bound, minimise t. `slack` (may be null) is He(Y Ad) in the Finsler
 /// form.
-void add_margin_constraints(lmi::Problem& p,
-                            const Layout& L,
-                            const MarginVariables& v,
-                            const Expr* slack,
-                            const AnalysisOptions& o);
+MarginConstraints add_margin_constraints(lmi::Problem& p,
+                                         const Layout& L,
+                                         const MarginVariables& v,
+                                         const Expr* slack,
+                                         const AnalysisOptions& o);
+
+/// The proof of §3.5 (Proof) at the point y (all scalars of p) with t = y_t: λmin(tI − Φ) > t,
+/// λmin(Ppos + tI) > t and S_j, R_j ⪰ 0 for the exact matrices of p's constraints `c` at y.
+Proof prove(const lmi::Problem& p,
+            const MarginConstraints& c,
+            const Eigen::VectorXd& y,
+            const lmi::Variable& t,
+            const sdp::ProofOptions& options);
 
 /// The report of a solved margin SDP on layout L: status, message, size, μ = −t, P, S_j, R_j
 /// (no certificate: the caller rebuilds it for its form).

@@ -8,7 +8,8 @@
 ///     command = "teleop max-delay"        # or "teleop doa", "delay", "place"
 ///     tol = 1e-4                          # max-delay: bisection tolerance [s]
 ///     delay = 1.3997                      # doa: the delay [s]
-///     verdict = "proved"                  # or "numeric": what decides a delay
+///     verdict = "proved"                  # or "numeric": what decides a delay (teleop) or a
+///                                         # decay rate (place)
 ///     mark = [[0.3, 3.0]]                 # points marked on a plot (one value per axis)
 ///     [[sweep.axis]]
 ///     key = "controller.K_m"              # a dotted key of the file (a number; array
@@ -52,7 +53,7 @@ struct SweepSpec {
   std::vector<Axis> axes;
   double tolerance = 1e-4;       // teleop max-delay: on the reported delay [s]
   double delay = 1.3997;         // teleop doa: the delay [s]
-  bool numeric_verdict = false;  // verdict = "numeric"
+  bool numeric_verdict = false;  // verdict = "numeric" (teleop commands and place)
   /// Points to mark on a plot (`mark = [[x, y], ...]`): one coordinate per axis each.
   std::vector<std::vector<double>> marks;
   std::string base_text;         // the problem file without its [sweep] table
@@ -96,7 +97,8 @@ struct PointResult {
 /// max_delay, max_delay_proved, max_delay_numeric, infeasible_above, margin_at_bound,
 /// proved_margin; teleop doa delta_max, delta_max_proved, omega_bar; delay max_delay and
 /// min_delay (the certified range of the highest Legendre order of the file), order,
-/// exact_delay_margin, gap_percent.
+/// exact_delay_margin, gap_percent; place certified_alpha, alpha_proved, alpha_numeric,
+/// alpha_not_certified, order_1, order_2, proved_margin.
 [[nodiscard]] std::vector<std::string> value_columns(Command c);
 
 /// The headline number of a command (what a map shows): the index in value_columns and its

@@ -6,9 +6,12 @@
 ///  - ScaledModel: modal coordinates with time scaling T (§2);
 ///  - analyse(): the analysis SDP of §3.4 (min t, μ = −t) of Legendre orders (N1, N2), then
 ///    the a-posteriori certificate of §3.5 rebuilt in double precision from the returned
-///    P, S_j, R_j (S_j, R_j projected onto the PSD cone): "certified" means only that check;
+///    P, S_j, R_j (S_j, R_j projected onto the PSD cone): "certified" (numerically verified)
+///    means only that check; where it passes, the proof of §3.5: Φ ≺ 0, Ppos ≻ 0, S_j, R_j ⪰ 0
+///    for the exact matrices built from the problem's doubles and the solver's point
+///    (sdp/definiteness.hpp), which rounding cannot fool: "proved";
 ///  - the decay-rate version (every root Re s < −α, §2 "Decay rate") and a bisection for the
-///    largest certified α (§4.2 step 1).
+///    largest proved (or numerically verified) α (§4.2 step 1).
 
 #include <optional>
 #include <string>
@@ -18,6 +21,7 @@
 
 #include <analysis/receptance/second_order_system.hpp>
 #include <lmi/solve.hpp>
+#include <sdp/definiteness.hpp>
 
 namespace delaylmi::analysis::placement {
 
@@ -62,6 +66,10 @@ struct AnalysisOptions {
   /// §3.5: λmax(Φ) < −rel·s and λmin(Ppos) > rel·s, s the largest entry magnitude.
   double certificate_rel_tol = 1e-10;
   lmi::SolveOptions solve;  // backend, solver settings, optional .dat-s export
+  /// The proof of §3.5 (attempted where the floating-point certificate passes); the exact
+  /// rational fallback decides blocks up to this order where the floating-point bound is too
+  /// coarse (sdp::ProofOptions; Φ is 24×24 at (2,1) on the arm).
+  sdp::ProofOptions proof;
 };
 
 /// The a-posteriori check of §3.5, from the returned matrices alone.
@@ -73,12 +81,39 @@ struct Certificate {
   double clipped = 0;       // the most negative eigenvalue removed from S_j, R_j (≤ 0)
 };
 
+/// Which verdict decides a decay rate: the proof of §3.5, or the floating-point certificate
+/// alone.
+enum class Evidence { kProved, kNumeric };
+/// "proved", "numeric".
+[[nodiscard]] const char* to_string(Evidence e);
+
+/// The proof of §3.5 at the solver's point y (every scalar a double, hence a rational): with
+/// t = y_t, λmin(tI − Φ(y)) > t (Φ ≺ 0), λmin(Ppos(y) + tI) > t (Ppos ≻ 0) and
+/// λmin(S_j(y)), λmin(R_j(y)) ≥ 0, each for the exact matrix built from the constraint's
+/// coefficients (the problem data, doubles) and y, by sdp::prove_eigenvalue_bound. These are
+/// the conditions of the theorem (§3.3); the normalisation and the caps of §3.4 only scale and
+/// bound the point.
+struct Proof {
+  sdp::Verdict verdict = sdp::Verdict::kUndecided;  // kRefuted: an LMI is proved false at y
+  /// Rigorous: min(λmin(−Φ), λmin(Ppos)) ≥ margin > 0 (engaged when proved).
+  std::optional<double> margin;
+  std::string reason;  // the LMI not proved and why, or "attempted only where ..." (not run)
+  double seconds = 0;
+  [[nodiscard]] bool proved() const { return verdict == sdp::Verdict::kProved; }
+};
+
 struct AnalysisReport {
   lmi::Status status = lmi::Status::kSolverFailure;  // of the SDP (not the certificate)
   std::string message;
   std::optional<double> margin;  // μ = −t at the returned point
-  Certificate certificate;
+  Certificate certificate;  // the floating-point check of §3.5 ("numerically verified")
+  Proof proof;              // the proof of §3.5, attempted when the certificate passes
   [[nodiscard]] bool certified() const { return certificate.certified; }
+  [[nodiscard]] bool proved() const { return proof.proved(); }
+  /// The verdict `e` asks for: proved() or certified().
+  [[nodiscard]] bool accepted(Evidence e) const {
+    return e == Evidence::kProved ? proved() : certified();
+  }
   double alpha = 0;
   LegendreOrders orders;
   Index segments = 0;  // m
@@ -102,22 +137,38 @@ struct AnalysisReport {
                                             const Eigen::VectorXd& k,
                                             const AnalysisOptions& options = {});
 
+/// The proof of §3.5 at any point y of analysis_problem(model, k, options) (all its scalars,
+/// e.g. lmi::Result::y), whatever the floating-point certificate says there (analyse() runs it
+/// only where that passes). A y of the wrong size or not finite gives kUndecided.
+[[nodiscard]] Proof prove_certificate(const ScaledModel& model,
+                                      const Eigen::VectorXd& k,
+                                      const AnalysisOptions& options,
+                                      const Eigen::VectorXd& y);
+
 struct DecayRateOptions {
   double tolerance = 0.01;  // tol_α [1/s] (§4.2)
   double max_alpha = 64;    // stop doubling here [1/s]
   double min_alpha = -64;   // stop stepping down here [1/s]
+  Evidence decide_on = Evidence::kProved;  // the verdict the search brackets on
 };
 
 struct DecayRateReport {
-  std::optional<double> alpha;  // the largest certified α found (nullopt: none ≥ min_alpha)
-  std::optional<double> upper;  // smallest tested α that was not certified
-  AnalysisReport at_alpha;      // the certified analysis at *alpha
+  Evidence decided_on = Evidence::kProved;
+  std::optional<double> alpha;  // the largest α the deciding verdict accepted (nullopt: none ≥ min_alpha)
+  std::optional<double> upper;  // smallest tested α that it did not accept
+  /// The largest α tested whose certificate is proved, and the largest tested that is
+  /// numerically verified (the proof is attempted only where the certificate passes, so
+  /// alpha_proved ≤ alpha_numeric).
+  std::optional<double> alpha_proved;
+  std::optional<double> alpha_numeric;
+  AnalysisReport at_alpha;      // the accepted analysis at *alpha (certificate and proof)
   int sdps = 0;
   double seconds = 0;
 };
 
-/// Largest certified α (§4.2 step 1): from α = 0 step down −1, −2, −4, … until certified (or
-/// up 1, 2, 4, … while certified), then bisect to `tolerance`. options.alpha is ignored.
+/// Largest certified α (§4.2 step 1): from α = 0 step down −1, −2, −4, … until accepted (or
+/// up 1, 2, 4, … while accepted), then bisect to `tolerance`; "accepted" is the verdict
+/// search.decide_on (default: proved). options.alpha is ignored.
 [[nodiscard]] DecayRateReport max_certified_decay_rate(const ScaledModel& model,
                                                        const Eigen::VectorXd& k,
                                                        const AnalysisOptions& options = {},
