@@ -12,6 +12,10 @@
 //    crossover that sets ProofOptions::exact_max_order.
 // 2. BM_TeleoperationSdp / BM_HierarchySdp/N: one SDP of an analysis: solve time and the time
 //    of the checks with every proof (lmi::Result::check_seconds), ratio from the same run.
+// 3. BM_PlacementSdp/orders/alpha: the analysis SDP of docs/lmi-placement.md §3.4 for the
+//    published TC2 gain of the flexible arm: solve time, the LMI layer's checks, and the proof of
+//    §3.5 at the returned point (analysis::placement::prove_certificate, Proof::seconds: the
+//    proofs alone, not the assembly of the problem).
 #include <chrono>
 #include <random>
 
@@ -20,7 +24,9 @@
 
 #include "analysis/delay/bessel_legendre_hierarchy.hpp"
 #include "analysis/delay/teleoperation_lk.hpp"
+#include "analysis/placement/bessel_legendre_analysis.hpp"
 #include "lmi/solve.hpp"
+#include "problems/flexarm/flexarm.hpp"
 #include "problems/teleoperation/lmi_data.hpp"
 #include "problems/teleoperation/teleoperation_problem.hpp"
 #include "sdp/definiteness.hpp"
@@ -136,6 +142,44 @@ void BM_HierarchySdp(benchmark::State& state) {
   state.SetLabel(fmt::format("Seuret-Gouaisbaut example 1, N = {}, h = 4", N));
 }
 BENCHMARK(BM_HierarchySdp)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
+
+void BM_PlacementSdp(benchmark::State& state) {
+  namespace pl = delaylmi::analysis::placement;
+  namespace flexarm = delaylmi::problems::flexarm;
+  const auto data = flexarm::builtin_data();
+  const pl::ScaledModel model = pl::ScaledModel::build(flexarm::model(data), flexarm::delays(data));
+  const std::vector<double>& kv = data.test_case(2).k;
+  const VectorXd k = Eigen::Map<const VectorXd>(kv.data(), static_cast<Index>(kv.size()));
+  pl::AnalysisOptions o;
+  o.orders = state.range(0) == 11 ? pl::LegendreOrders{1, 1} : pl::LegendreOrders{2, 1};
+  o.alpha = 0.1 * static_cast<double>(state.range(1));
+  const lmi::Problem p = pl::analysis_problem(model, k, o);
+  double solve = 0, check = 0, proof = 0;
+  bool proved = false;
+  for (auto _ : state) {
+    const lmi::Result r = lmi::solve(p, o.solve);
+    solve += r.solve_seconds;
+    check += r.check_seconds;
+    const pl::Proof pr = r.y ? pl::prove_certificate(model, k, o, *r.y) : pl::Proof{};
+    proof += pr.seconds;
+    proved = pr.proved();
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["solve_ms"] = 1e3 * solve / n;
+  state.counters["check_ms"] = 1e3 * check / n;
+  state.counters["proof_ms"] = 1e3 * proof / n;
+  state.counters["proof/solve"] = proof / solve;
+  state.counters["proved"] = proved ? 1 : 0;
+  state.SetLabel(fmt::format("flexarm TC2 published k, orders ({},{}), alpha = {:g}",
+                             o.orders.n1, o.orders.n2, o.alpha));
+}
+// α = 0, and α near the certified bound of each order (2.641 at (1,1), 3.836 at (2,1)).
+BENCHMARK(BM_PlacementSdp)
+    ->Args({11, 0})
+    ->Args({11, 26})
+    ->Args({21, 0})
+    ->Args({21, 38})
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -45,7 +45,7 @@ struct Overrides {
   bool ms_constraint = false;
   bool delay_scale = true;  // also compute the certified delay-scale interval (docs/lmi-placement.md §3.7)
   std::string solver;  // overrides placement.solver
-  std::string verdict = "proved";  // what decides the decay-rate searches: proved or numeric
+  std::string verdict = "proved";  // what decides the α and delay-scale searches: proved or numeric
 };
 
 std::optional<pl::LegendreOrders> parse_orders(const std::string& text) {
@@ -242,8 +242,11 @@ int run(const std::string& file, const std::string& json_path, const Overrides& 
     pl::AnalysisOptions ao;
     ao.orders = s.sharpen_orders.value_or(s.orders);
     ao.solve = o.analysis.solve;
-    const pl::DelayScaleReport d = pl::certified_delay_scale(*p.plant, p.delays, s.k, ao);
+    pl::DelayScaleOptions ds;
+    ds.decide_on = o.decay.decide_on;
+    const pl::DelayScaleReport d = pl::certified_delay_scale(*p.plant, p.delays, s.k, ao, ds);
     delay_scale = json{{"orders", {ao.orders.n1, ao.orders.n2}},
+                       {"verdict", pl::to_string(ds.decide_on)},
                        {"certified_at_one", d.certified_at_one},
                        {"lower", opt(d.lower)},
                        {"lower_fail", opt(d.lower_fail)},
@@ -260,9 +263,10 @@ int run(const std::string& file, const std::string& json_path, const Overrides& 
                    "c = 1 ({} SDPs)\n",
                    show_orders(ao.orders), d.sdps);
       } else {
-        fmt::print("  certified delay scale (orders {}, delays c*tau_f, c*tau_g): c in [{}, {}] "
-                   "(lower end: {}; upper end: {}; {} SDPs, {:.2f} s)\n",
+        fmt::print("  certified delay scale (orders {}, delays c*tau_f, c*tau_g, {}): c in [{}, "
+                   "{}] (lower end: {}; upper end: {}; {} SDPs, {:.2f} s)\n",
                    show_orders(ao.orders),
+                   ds.decide_on == pl::Evidence::kProved ? "proved" : "numerically verified",
                    show_c(d.lower, "?"),
                    show_c(d.upper, "?"),
                    d.lower_fail ? fmt::format("fails at c = {:.4f}", *d.lower_fail)
@@ -419,9 +423,9 @@ void register_place(CLI::App& app) {
   cmd->add_flag("--ms-constraint", opts->ov.ms_constraint, "Impose design.Ms in the synthesis");
   cmd->add_option("--verdict",
                   opts->ov.verdict,
-                  "what decides the decay-rate searches (alpha*(k0), the sharpening, the [check] "
-                  "gains): proved (default; exact statements about the matrices at the returned "
-                  "point) or numeric (the floating-point certificate)")
+                  "what decides the searches (alpha*(k0), the sharpening, the [check] gains, the "
+                  "delay-scale interval): proved (default; exact statements about the matrices at "
+                  "the returned point) or numeric (the floating-point certificate)")
       ->check(CLI::IsMember({"proved", "numeric"}));
   cmd->add_flag("--delay-scale,!--no-delay-scale", opts->ov.delay_scale,
                 "Certified delay-scale interval of the design (spec section 5; on by default)");

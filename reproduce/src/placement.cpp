@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <complex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,10 @@ struct SpecReference {
   double decay;  // its true decay rate
   double ms;
 };
+
+std::string show_alpha(const std::optional<double>& a) {
+  return a ? fmt::format("{:.4f} 1/s", *a) : std::string("none");
+}
 
 }  // namespace
 
@@ -69,7 +74,10 @@ std::vector<Row> placement_rows(const Options& options) {
                        : Status::kDiffers,
                    "",
                    seconds_since(t0),
-                   fmt::format("certified: {}; docs/lmi-placement.md §6.1: {:.4f}", r.certified(), spec_mu)};
+                   fmt::format("certified: {}; proved: {}; docs/lmi-placement.md §6.1: {:.4f}",
+                               r.certified(),
+                               r.proved(),
+                               spec_mu)};
       rows.push_back(row);
       continue;
     }
@@ -82,13 +90,21 @@ std::vector<Row> placement_rows(const Options& options) {
     rows.push_back({group,
                     "certified decay rate of the paper's robust k, (2,1)",
                     fmt::format("decay {:.3f} 1/s (from its roots)", pub_decay),
-                    d_pub.alpha ? fmt::format("{:.4f} 1/s certified", *d_pub.alpha) : "none",
+                    d_pub.alpha ? fmt::format("{:.4f} 1/s {}",
+                                              *d_pub.alpha,
+                                              d_pub.at_alpha.proved() ? "proved" : "certified")
+                                : "none",
                     lower ? Status::kOk : Status::kDiffers,
                     lower ? "(lower bound)" : "",
                     seconds_since(t_pub),
-                    fmt::format("docs/lmi-placement.md §6.1: {} 1/s; Ms of this k {:.3f}",
+                    fmt::format("docs/lmi-placement.md §6.1: {} 1/s; Ms of this k {:.3f}; largest "
+                                "alpha tested with a proved certificate {}, with a numerically "
+                                "verified one {} ({} SDPs)",
                                 tc == 1 ? "4.737" : "3.835",
-                                rob_pub.ms)});
+                                rob_pub.ms,
+                                show_alpha(d_pub.alpha_proved),
+                                show_alpha(d_pub.alpha_numeric),
+                                d_pub.sdps)});
 
     // The LMI design from k0 (the spec's orders: (1,1) for TC2, (2,1) for TC1; §6.3).
     const auto t0 = std::chrono::steady_clock::now();
@@ -112,13 +128,17 @@ std::vector<Row> placement_rows(const Options& options) {
          confirmed ? Status::kOk : Status::kFailed,
          confirmed ? "(certified, spectrum agrees)" : "",
          seconds,
-         fmt::format("orders ({},{}), {} iterations, {} SDPs; |Gk - y| = {:.1e}; docs/lmi-placement.md §6: "
-                     "{:.3f} / {:.3f}",
+         fmt::format("orders ({},{}), {} iterations, {} SDPs; |Gk - y| = {:.1e}; certificate at "
+                     "alpha {:.4f}: {}; docs/lmi-placement.md §6: {:.3f} / {:.3f}",
                      s.orders.n1,
                      s.orders.n2,
                      s.iterations,
                      s.sdps,
                      (a.system.G * s.k - a.system.y).norm(),
+                     s.alpha,
+                     s.final_analysis.proved()  ? "proved"
+                     : s.final_analysis.certified() ? "numerically verified"
+                                                    : "none",
                      ref.alpha,
                      ref.decay)});
     rows.push_back({group,

@@ -68,6 +68,13 @@ TEST_F(PlaceCliTest, ShortSynthesisJsonHasTheDocumentedKeys) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   EXPECT_TRUE(j["certified"].get<bool>());
+  // The final certificate is proved (docs/lmi-placement.md §3.5), with a proved margin that
+  // does not exceed the solver's μ by more than rounding.
+  EXPECT_EQ(j["verdict"], "proved");
+  EXPECT_TRUE(j["proved"].get<bool>());
+  ASSERT_TRUE(j["proved_margin"].is_number()) << j["proved_margin"];
+  EXPECT_GT(j["proved_margin"].get<double>(), 0.0);
+  EXPECT_LE(j["proved_margin"].get<double>(), j["margin"].get<double>() * (1 + 1e-9));
   EXPECT_TRUE(j["certified_stable"].get<bool>());
   EXPECT_TRUE(j["stable"].get<bool>());
   EXPECT_EQ(j["stop_reason"], "alpha_goal");
@@ -117,4 +124,35 @@ TEST_F(PlaceCliTest, BadPlacementKeysAreNamed) {
   EXPECT_NE(read(dir_ / "stderr").find("--orders"), std::string::npos);
   EXPECT_EQ(run("place '" + good.string() + "' --solver mosek"), 2);
   EXPECT_EQ(run("place '" + (dir_ / "missing.toml").string() + "'"), 2);
+}
+
+// A [check] gain (the published robust gain of test case 2): its decay-rate search decides on
+// the proof by default, and reports the largest α tested with a proved and with a numerically
+// verified certificate; --verdict numeric decides on the latter.
+TEST_F(PlaceCliTest, CheckGainReportsProvedAndNumericDecayRates) {
+  const fs::path file =
+      write("tc2.toml", std::string(kShortTc2) + "[check]\nk = [[-0.0641, -0.0049, 0.0056, -0.2473]]\n");
+  for (const std::string verdict : {"proved", "numeric"}) {
+    const fs::path json = dir_ / ("out_" + verdict + ".json");
+    ASSERT_EQ(run("place '" + file.string() + "' --no-delay-scale --verdict " + verdict +
+                  " --json '" + json.string() + "'"),
+              0)
+        << read(dir_ / "stderr");
+    const nlohmann::json j = nlohmann::json::parse(read(json));
+    ASSERT_EQ(j["checks"].size(), 1U);
+    const nlohmann::json& c = j["checks"][0];
+    EXPECT_EQ(c["verdict"], verdict);
+    ASSERT_TRUE(c["alpha_proved"].is_number()) << c.dump();
+    ASSERT_TRUE(c["alpha_numeric"].is_number()) << c.dump();
+    EXPECT_LE(c["alpha_proved"].get<double>(), c["alpha_numeric"].get<double>());
+    EXPECT_EQ(c["certified_alpha"], verdict == "proved" ? c["alpha_proved"] : c["alpha_numeric"]);
+    EXPECT_GT(c["certified_alpha"].get<double>(), 2.5);  // 2.641 at the design orders (1,1)
+    EXPECT_GT(c["sdps"].get<int>(), 2);
+    if (verdict == "proved") {
+      EXPECT_TRUE(c["proved"].get<bool>());
+      EXPECT_GT(c["proved_margin"].get<double>(), 0.0);
+    }
+  }
+  EXPECT_EQ(run("place '" + file.string() + "' --verdict exact"), 2);
+  EXPECT_NE(read(dir_ / "stderr").find("--verdict"), std::string::npos) << read(dir_ / "stderr");
 }

@@ -23,5 +23,6 @@ TEST(ReproducePlacement, QuickRowsAndStatuses) {
     EXPECT_EQ(r.status, rp::Status::kOk) << r.group << ": " << r.computed << "; " << r.note;
     EXPECT_NEAR(std::stod(r.computed), spec_mu[i], 2e-4) << r.group;
     EXPECT_NE(r.note.find("certified: true"), std::string::npos) << r.note;
+    EXPECT_NE(r.note.find("proved: true"), std::string::npos) << r.note;
   }
 }

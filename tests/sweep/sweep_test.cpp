@@ -369,9 +369,13 @@ TEST(SweepPlace, CertifiedDecayRateOfTheCheckGain) {
   const sweep::SweepSpec s = sweep::parse_sweep(place_sweep(), "place.toml");
   ASSERT_EQ(s.command, sweep::Command::kPlace);
   EXPECT_EQ(sweep::value_columns(s.command)[0], "certified_alpha");
+  EXPECT_EQ(sweep::value_columns(s.command)[1], "alpha_proved");
+  EXPECT_EQ(sweep::value_columns(s.command)[2], "alpha_numeric");
+  EXPECT_EQ(sweep::value_columns(s.command)[6], "proved_margin");
   std::string with_verdict = place_sweep();
   with_verdict.insert(with_verdict.find("command = \"place\"\n") + 18, "verdict = \"numeric\"\n");
-  EXPECT_NE(message_of(with_verdict).find("only for the teleop commands"), std::string::npos);
+  const sweep::SweepSpec numeric = sweep::parse_sweep(with_verdict, "place.toml");
+  EXPECT_TRUE(numeric.numeric_verdict);
 
   sweep::RunOptions one;
   one.jobs = 1;
@@ -385,11 +389,16 @@ TEST(SweepPlace, CertifiedDecayRateOfTheCheckGain) {
   ASSERT_EQ(paper.status, sweep::PointStatus::kOk) << paper.error;
   ASSERT_TRUE(paper.values[0].has_value()) << paper.error;
   EXPECT_GT(*paper.values[0], 0.0);  // the published gain is stabilising
-  ASSERT_TRUE(paper.values[1].has_value());
-  EXPECT_GT(*paper.values[1], *paper.values[0]);  // the bracket of the decay-rate search
-  EXPECT_EQ(paper.values[2], std::optional<double>(2.0));
-  EXPECT_EQ(paper.values[3], std::optional<double>(1.0));
-  EXPECT_EQ(paper.certificate, "numeric");  // the a-posteriori check is in floating point
+  EXPECT_EQ(paper.values[1], paper.values[0]);  // decided on the proof
+  ASSERT_TRUE(paper.values[2].has_value());
+  EXPECT_LE(*paper.values[1], *paper.values[2]);  // proved ≤ numerically verified
+  ASSERT_TRUE(paper.values[3].has_value());
+  EXPECT_GT(*paper.values[3], *paper.values[0]);  // the bracket of the decay-rate search
+  EXPECT_EQ(paper.values[4], std::optional<double>(2.0));
+  EXPECT_EQ(paper.values[5], std::optional<double>(1.0));
+  ASSERT_TRUE(paper.values[6].has_value());
+  EXPECT_GT(*paper.values[6], 0.0);  // the proved margin at the bound
+  EXPECT_EQ(paper.certificate, "proved");
   EXPECT_GT(paper.sdps, 2);
   EXPECT_EQ(a.points[1].status, sweep::PointStatus::kInvalidInput);
   EXPECT_NE(a.points[1].error.find("tau_f"), std::string::npos) << a.points[1].error;

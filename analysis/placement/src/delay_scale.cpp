@@ -38,7 +38,7 @@ DelayScaleReport certified_delay_scale(const receptance::SecondOrderSystem& plan
     const receptance::Delays dc{c * delays.tau_f, c * delays.tau_g};
     const double T = std::max(c * delays.max(), omega_max > 0 ? 1.0 / omega_max : 0.0);
     ++out.sdps;
-    return analyse(ScaledModel::build(plant, dc, T), k, options).certified();
+    return analyse(ScaledModel::build(plant, dc, T), k, options).accepted(search.decide_on);
   };
   out.certified_at_one = test(1.0);
   if (!out.certified_at_one) {

@@ -81,8 +81,8 @@ struct Certificate {
   double clipped = 0;       // the most negative eigenvalue removed from S_j, R_j (≤ 0)
 };
 
-/// Which verdict decides a decay rate: the proof of §3.5, or the floating-point certificate
-/// alone.
+/// Which verdict decides a decay rate or a delay scale: the proof of §3.5, or the
+/// floating-point certificate alone.
 enum class Evidence { kProved, kNumeric };
 /// "proved", "numeric".
 [[nodiscard]] const char* to_string(Evidence e);
@@ -178,6 +178,7 @@ struct DelayScaleOptions {
   double tolerance = 2e-3;  // bisection tolerance on c (§3.7)
   double c_min = 0.01;      // smallest scale tested
   double c_max = 20;        // largest scale tested
+  Evidence decide_on = Evidence::kProved;  // what "certified" means for each scale
 };
 
 /// The certified delay-scale interval of §3.7: delays c·τf, c·τg, analysed with the time scale

@@ -101,7 +101,9 @@ struct SynthesisOptions {
   std::optional<LegendreOrders> sharpen_orders = LegendreOrders{2, 1};
   std::optional<MsConstraint> ms;
   AnalysisOptions analysis;  // solver, trace caps, certificate tolerance (orders/α overridden)
-  DecayRateOptions decay;    // the α* search of step 0 and of the sharpening
+  /// The α* search of step 0 and of the sharpening, deciding on decay.decide_on (default: the
+  /// proof of §3.5); the continuation steps run on the floating-point certificate.
+  DecayRateOptions decay;
 };
 
 /// One iteration of §4.2 step 2.
@@ -133,7 +135,7 @@ struct SynthesisReport {
   std::optional<double> start_alpha;  // α*(k0) at `orders`
   std::optional<double> sharpened_alpha;  // α*(k) at sharpen_orders
   std::optional<LegendreOrders> sharpen_orders;
-  AnalysisReport final_analysis;  // at (k, alpha, orders)
+  AnalysisReport final_analysis;  // at (k, alpha, orders), with the proof of §3.5
   int iterations = 0;
   int sdps = 0;
   double seconds = 0;
