@@ -191,7 +191,9 @@ int run_solve(const SolveOptions& o, nlohmann::json& out) {
   }
   std::optional<sdp::RigorousBounds> bounds;
   if (o.verify && !refused) {
-    bounds = sdp::to_sdpa_convention(sdp::verify_bounds(problem, result));
+    sdp::VerifyOptions verify_options;  // shifted re-solves with the solve's own settings
+    verify_options.settings = settings;
+    bounds = sdp::to_sdpa_convention(sdp::verify_bounds(problem, result, verify_options));
     if (!o.quiet) print_bounds(*bounds, result.info.solve_seconds);
   }
   if (!o.json.empty()) {

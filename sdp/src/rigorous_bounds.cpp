@@ -18,6 +18,7 @@
 
 #include "rigorous_data.hpp"
 #include "rigorous_kernels.hpp"
+#include "rigorous_shifted.hpp"
 
 namespace delaylmi::sdp {
 
@@ -31,12 +32,8 @@ using rigorous::inflated;
 using rigorous::kInf;
 using rigorous::up;
 
-struct Side {
-  double value = 0;
-  BoundStatus status = BoundStatus::kFinite;
-  std::string reason;
-  double shortfall = 0;  // kNoInteriorLmiForm: how far λmin of the failed block is from proved
-};
+using rigorous::identity_blocks;
+using rigorous::Side;
 
 // ---- Step 1: a-priori bounds t̄_j ≥ tr(X_j): rigorous::trace_bounds (rigorous_data.cpp). ---
 
@@ -172,15 +169,6 @@ Side lmi_side(const Problem& p, const SparseSymMatrix* C, const VectorXd& y,
                                "a-priori trace bounds of X from the data",
                                -correction, worst);
   return s;
-}
-
-BlockMatrix identity_blocks(const Problem& p) {
-  BlockMatrix D = delaylmi::sdp::zeros(p.blocks);
-  for (std::size_t j = 0; j < D.blocks.size(); ++j) {
-    MatrixXd& B = D.blocks[j];
-    if (p.blocks[j].kind == BlockKind::kDiagonal) B.setOnes(); else B.setIdentity();
-  }
-  return D;
 }
 
 // ỹ moved to ỹ − t·d, d = G̃⁻¹A(I): Z grows by t·A*(d), the part of t·I that the constraints
@@ -395,6 +383,7 @@ Side equality_side(const Problem& p, const BlockMatrix& X, const VectorXd& rhs, 
     t = (std::max(0.0, -first_estimate) + first_rho + 1e-14) * std::pow(100.0, attempt % 3 + 1);
   }
   s.status = BoundStatus::kNoInteriorEqualityForm;
+  s.shortfall = std::max(0.0, -first_estimate) + first_rho;
   s.reason += ", nor after moving X̂ along the projections of its near-null space and of I";
   return s;
 }
@@ -486,7 +475,8 @@ RigorousBounds bound_from_x(const Problem& problem, const BlockMatrix& X) {
   return out;
 }
 
-RigorousBounds verify_bounds(const Problem& problem, const Result& result) {
+RigorousBounds verify_bounds(const Problem& problem, const Result& result,
+                             const VerifyOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   RigorousBounds out;
   if (result.certificate) {
@@ -532,7 +522,12 @@ RigorousBounds verify_bounds(const Problem& problem, const Result& result) {
   const GramFactor f = factor_gram(problem);
   set_lower(out, lmi_side_moved(problem, point.y, rigorous::trace_bounds(problem),
                                 interior_direction(problem, f)));
-  set_upper(out, equality_side(problem, point.X, problem.b, f.g, f.llt, f.sigma));
+  // X̃ too close to the boundary: a point from the problem shifted into the interior, proved
+  // against the original data (rigorous_shifted.hpp).
+  const rigorous::EqualityProof prove = [&](const BlockMatrix& X) {
+    return equality_side(problem, X, problem.b, f.g, f.llt, f.sigma);
+  };
+  set_upper(out, rigorous::equality_side_shifted(problem, point.X, prove(point.X), prove, options));
   out.verify_seconds = seconds_since(t0);
   return out;
 }

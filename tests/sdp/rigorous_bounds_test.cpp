@@ -214,6 +214,116 @@ std::filesystem::path sdplib(const char* name) {
   return std::filesystem::path(DELAYLMI_TEST_DATA_DIR) / "sdplib" / name;
 }
 
+// A planted SDP whose optimal X is singular while the equality form has an interior, and where
+// the moves of X̂ along the projections of its null space and of I cannot reach the cone. In S³,
+// null(A) = span(N0, N1), N0 = diag(10, 1, 1) (the interior direction), N1 = diag(5, 1, −1); the
+// A_i span the orthogonal complement: E12, E13, E23 and diag(−2, 15, 5) = (10,1,1) × (5,1,−1).
+// Every feasible X is X* + s·N0 + t·N1 with X* = E11; Z* = diag(0, 1, 2) gives <Z*, X> = 3s − t
+// > 0 unless s = t = 0, so X* is the unique optimum (y* = (1, −1, 2, 1), p* = bᵀy* = <C, X*>).
+// The projections onto null(A) of E22 + E33 (the null space of X*) and of I are
+// diag(0.157, −0.181, 0.606) and diag(1.14, −0.063, 0.646): indefinite there.
+Problem boundary_problem(double* optimum, BlockMatrix* xstar, VectorXd* ystar) {
+  Problem p;
+  p.blocks = {{BlockKind::kSymmetric, 3}};
+  p.A.resize(4);
+  // Orthogonal (Frobenius) to N0 and N1: E12, E13, E23, and 2·E11 − 10·E22 − 10·E33 + ... — the
+  // diagonal ones span the complement of (10, 1, 1) and (1, 1, −1) in the diagonal R³:
+  // (10, 1, 1) × (1, 1, −1) = (−2, 11, 9).
+  p.A[0].add(0, 0, 1, 1);
+  p.A[1].add(0, 0, 2, 1);
+  p.A[2].add(0, 1, 2, 1);
+  p.A[3].add(0, 0, 0, -2);
+  p.A[3].add(0, 1, 1, 15);
+  p.A[3].add(0, 2, 2, 5);
+  *ystar = (VectorXd(4) << 1, -1, 2, 1).finished();
+  p.C.add(0, 1, 1, 1);
+  p.C.add(0, 2, 2, 2);
+  for (int i = 0; i < 4; ++i) {
+    for (const auto& part : p.A[static_cast<std::size_t>(i)].parts) {
+      for (std::size_t e = 0; e < part.value.size(); ++e)
+        p.C.add(part.block, part.row[e], part.col[e], (*ystar)[i] * part.value[e]);
+    }
+  }
+  *xstar = delaylmi::sdp::zeros(p.blocks);
+  xstar->blocks[0](0, 0) = 1;
+  p.b = VectorXd::Zero(4);
+  finish(p);
+  p.b = delaylmi::sdp::apply_A(p, *xstar);
+  *optimum = p.b.dot(*ystar);
+  return p;
+}
+
+TEST(RigorousBoundsTest, ABoundaryOptimumGetsBothBoundsThroughTheShiftedResolve) {
+  double optimum = 0;
+  BlockMatrix xstar;
+  VectorXd ystar;
+  const Problem p = boundary_problem(&optimum, &xstar, &ystar);
+  EXPECT_EQ(optimum, -2.0);
+  // The exact optimum as the solver's point: X* is singular, so X̂ = X* is not ⪰ ρ·I, and the
+  // moves along P(D) do not reach the cone.
+  delaylmi::sdp::Result exact;
+  exact.status = delaylmi::sdp::Status::kOptimal;
+  exact.solution = delaylmi::sdp::Solution{};
+  exact.solution->X = xstar;
+  exact.solution->y = ystar;
+  delaylmi::sdp::VerifyOptions none;
+  none.max_shifted_resolves = 0;
+  const auto plain = delaylmi::sdp::verify_bounds(p, exact, none);
+  EXPECT_EQ(plain.upper_status, BoundStatus::kNoInteriorEqualityForm) << plain.upper_reason;
+  EXPECT_EQ(plain.lower_status, BoundStatus::kFinite) << plain.lower_reason;
+  // With the re-solve of the shifted problem: both sides finite, bracketing p*, and tight.
+  const auto shifted = delaylmi::sdp::verify_bounds(p, exact);
+  ASSERT_EQ(shifted.upper_status, BoundStatus::kFinite) << shifted.upper_reason;
+  EXPECT_EQ(shifted.upper_reason.rfind("shifted re-solve, ε = ", 0), 0u) << shifted.upper_reason;
+  EXPECT_EQ(shifted.lower_status, BoundStatus::kFinite) << shifted.lower_reason;
+  EXPECT_LE(shifted.lower, optimum);
+  EXPECT_GE(shifted.upper, optimum);
+  EXPECT_LE(shifted.upper - shifted.lower, 1e-6 * std::abs(optimum));
+  // The same from the solver's own point.
+  const auto result = delaylmi::sdp::solve(p);
+  ASSERT_EQ(result.status, delaylmi::sdp::Status::kOptimal);
+  const auto solved = delaylmi::sdp::verify_bounds(p, result);
+  ASSERT_EQ(solved.upper_status, BoundStatus::kFinite) << solved.upper_reason;
+  ASSERT_EQ(solved.lower_status, BoundStatus::kFinite) << solved.lower_reason;
+  EXPECT_LE(solved.lower, optimum);
+  EXPECT_GE(solved.upper, optimum);
+  EXPECT_LE(solved.upper - solved.lower, 1e-6 * std::abs(optimum));
+}
+
+TEST(RigorousBoundsTest, WithoutAnInteriorTheShiftedResolveFailsAndSaysSo) {
+  // min X11 + X22 s.t. X11 = 0, X22 = 1: X ⪰ ε·I is infeasible for every ε > 0.
+  Problem p;
+  p.blocks = {{BlockKind::kSymmetric, 2}};
+  p.C.add(0, 0, 0, 1);
+  p.C.add(0, 1, 1, 1);
+  p.A.resize(2);
+  p.A[0].add(0, 0, 0, 1);
+  p.A[1].add(0, 1, 1, 1);
+  p.b = (VectorXd(2) << 0, 1).finished();
+  finish(p);
+  const auto result = delaylmi::sdp::solve(p);
+  const auto b = delaylmi::sdp::verify_bounds(p, result);
+  EXPECT_EQ(b.upper_status, BoundStatus::kNoInteriorEqualityForm) << b.upper_reason;
+  EXPECT_EQ(b.upper, kInf);
+  EXPECT_NE(b.upper_reason.find("shifted re-solves"), std::string::npos) << b.upper_reason;
+  EXPECT_LE(b.lower, 1.0);
+}
+
+TEST(RigorousBoundsTest, Control1IsBracketedOnBothSides) {
+  // SDPLIB control1: the solver's X̃ lies closer to the boundary than its residual; the shifted
+  // re-solve supplies the point of the equality form (p* = −17.78463 in the internal form).
+  const Problem p = delaylmi::sdp::read_sdpa(sdplib("control1.dat-s"));
+  const auto result = delaylmi::sdp::solve(p);
+  ASSERT_EQ(result.status, delaylmi::sdp::Status::kOptimal);
+  const auto b = delaylmi::sdp::verify_bounds(p, result);
+  ASSERT_EQ(b.lower_status, BoundStatus::kFinite) << b.lower_reason;
+  ASSERT_EQ(b.upper_status, BoundStatus::kFinite) << b.upper_reason;
+  const double optimum = -17.78463;  // SDPLIB's value, 7 digits
+  EXPECT_LE(b.lower, optimum + 1e-5);
+  EXPECT_GE(b.upper, optimum - 1e-5);
+  EXPECT_LE(b.upper - b.lower, 1e-6 * std::abs(optimum));
+}
+
 TEST(RigorousBoundsTest, InfeasibilityCertificatesAreProved) {
   // Planted: X11 = −1 with X ⪰ 0 is infeasible (ray y = −1: bᵀy = 1, −A*(y) = E11 ⪰ 0).
   Problem p;

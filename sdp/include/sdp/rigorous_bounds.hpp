@@ -11,7 +11,8 @@
 ///    (needed only where λ_j < 0; found in the data, e.g. a constraint that fixes a trace);
 ///  - p* ≤ upper, from X̃: X̂ = X̃ + A*(μ) with A A*(μ) ≈ b − A(X̃); the exact correction to an
 ///    exactly feasible X has ‖ΔX‖_F ≤ ρ = ‖b − A(X̂)‖₂ / √σ, σ ≤ λmin(A A*) proved; if
-///    λmin(X̂_j) ≥ ρ is proved for every block, X ⪰ 0 and p* ≤ <C,X̂> + ‖C‖_F·ρ.
+///    λmin(X̂_j) ≥ ρ is proved for every block, X ⪰ 0 and p* ≤ <C,X̂> + ‖C‖_F·ρ; when X̃ lies
+///    too close to the boundary, X̃ comes from a re-solve shifted into the interior (VerifyOptions).
 /// An infinite side says why (BoundStatus). The SDPA file convention (SDPA-D optimal value
 /// = −p*) is applied by sdpa_io.hpp.
 #include <limits>
@@ -19,6 +20,7 @@
 
 #include <sdp/problem.hpp>
 #include <sdp/result.hpp>
+#include <sdp/settings.hpp>
 
 namespace delaylmi::sdp {
 
@@ -59,9 +61,22 @@ struct RigorousBounds {
   double verify_seconds = 0;
 };
 
+/// How far verify_bounds may go beyond the solver's point.
+struct VerifyOptions {
+  /// When the equality form's corrected X̂ is not proved ⪰ ρ·I, up to this many solves of the
+  /// problem shifted into the interior (X = X' + ε·I, X' ⪰ 0: b' = b − ε·A(I), ε = 10⁻¹³ times
+  /// the scale of X̃, growing tenfold per attempt) supply the point X̃' + ε·I, which is then
+  /// proved against the original data (docs/sdp-solver.md §8). 0: no re-solve. Their time
+  /// counts in verify_seconds.
+  int max_shifted_resolves = 4;
+  /// The settings of those solves (on_iteration is not called).
+  Settings settings;
+};
+
 /// Bounds from the result's solution (or its last iterate when there is none), and the proof of
 /// its certificate when the status is an infeasibility. `problem` must be the solved one.
-[[nodiscard]] RigorousBounds verify_bounds(const Problem& problem, const Result& result);
+[[nodiscard]] RigorousBounds verify_bounds(const Problem& problem, const Result& result,
+                                           const VerifyOptions& options = {});
 
 /// The two sides separately, from any approximate points (the internal form):
 /// lower from ỹ (y.size() == m), upper from X̃ (the blocks of problem.blocks).
