@@ -65,6 +65,11 @@ def main():
         else:
             rel = (hi - lo) / max(1.0, abs(lo), abs(hi))
             note = f"rel. width {rel:.1e}"
+        # A side obtained from the re-solve shifted into the interior (docs/sdp-solver.md §8).
+        for side in ("rigorous_lower_reason", "rigorous_upper_reason"):
+            reason = j.get(side) or ""
+            if reason.startswith("shifted re-solve, "):
+                note += "; " + reason.split(" (X = ")[0]
         solve, verify = j["solve_seconds"], j.get("verify_seconds", math.nan)
         ratio = verify / solve if solve > 0 else math.nan
         print(f"| {name} | {j['status']} | {fmt(lo, '-inf')} | {fmt(hi, 'inf')} | {'yes' if both else 'no'} | "

@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+
+#include <Eigen/Cholesky>
 #include <vector>
 
 #include <fmt/core.h>
@@ -47,6 +49,79 @@ BlockMatrix shifted_back(const Problem& p, BlockMatrix X, double epsilon) {
   return X;
 }
 
+// W A W for a sparse symmetric A, per block (dense; a diagonal block: w_p² a_p), through the
+// support K of A in each block: W[:, K] A[K, K] W[K, :].
+BlockMatrix congruence(const Problem& p, const SparseSymMatrix& A, const BlockMatrix& W) {
+  BlockMatrix out = delaylmi::sdp::zeros(p.blocks);
+  for (const auto& part : A.parts) {
+    const auto j = static_cast<std::size_t>(part.block);
+    const Eigen::MatrixXd& B = W.blocks[j];
+    if (p.blocks[j].kind == BlockKind::kDiagonal) {
+      for (std::size_t e = 0; e < part.value.size(); ++e)
+        out.blocks[j](part.row[e], 0) = B(part.row[e], 0) * B(part.row[e], 0) * part.value[e];
+      continue;
+    }
+    std::vector<Index> support(part.row.begin(), part.row.end());
+    support.insert(support.end(), part.col.begin(), part.col.end());
+    std::sort(support.begin(), support.end());
+    support.erase(std::unique(support.begin(), support.end()), support.end());
+    const auto k = static_cast<Index>(support.size());
+    auto at = [&](Index v) {
+      return std::lower_bound(support.begin(), support.end(), v) - support.begin();
+    };
+    Eigen::MatrixXd a = Eigen::MatrixXd::Zero(k, k);
+    for (std::size_t e = 0; e < part.value.size(); ++e)
+      a(at(part.row[e]), at(part.col[e])) = a(at(part.col[e]), at(part.row[e])) = part.value[e];
+    Eigen::MatrixXd wk(B.rows(), k);
+    for (Index c = 0; c < k; ++c) wk.col(c) = B.col(support[static_cast<std::size_t>(c)]);
+    out.blocks[j] = wk * a * wk.transpose();
+  }
+  return out;
+}
+
+// X̂ = X̃ + W A*(μ) W, W = X̃ + δ·I (δ = 10⁻³ times the scale of X̃), with
+// A(W A*(μ) W) = b − A(X̃) (the matrix M_ik = <A_i, W A_k W>), up to three steps while the
+// residual drops. Unlike the least-squares correction A*(μ), it is damped by (δ/λmax)² on the
+// near-null space of X̃, so the small eigenvalues of X̃ — the shift ε — survive it, and the
+// proof's own correction has almost no residual left to remove (control1 is proved with a
+// tenth of the ε it needs without it). On a degenerate face, where the constraints restricted
+// to the range of X̃ do not span the residual, that part still goes through the near-null
+// space (control2). δ > 0 keeps M well enough conditioned to be factored.
+BlockMatrix range_correction(const Problem& p, BlockMatrix X, double delta) {
+  const Index m = p.num_constraints();
+  double residual = (p.b - apply_A(p, X)).norm();
+  for (int step = 0; step < 3; ++step) {
+    BlockMatrix W = X;
+    const BlockMatrix I = identity_blocks(p);
+    for (std::size_t j = 0; j < W.blocks.size(); ++j) W.blocks[j] += delta * I.blocks[j];
+    Eigen::MatrixXd M(m, m);
+    for (Index k = 0; k < m; ++k) {
+      const BlockMatrix WAW = congruence(p, p.A[static_cast<std::size_t>(k)], W);
+      for (Index i = 0; i < m; ++i)
+        M(i, k) = inner(p.A[static_cast<std::size_t>(i)], WAW, p.blocks);
+    }
+    const Eigen::LLT<Eigen::MatrixXd> llt(0.5 * (M + M.transpose()));
+    if (llt.info() != Eigen::Success) break;
+    const Eigen::VectorXd mu = llt.solve(p.b - apply_A(p, X));
+    const BlockMatrix S = apply_At(p, mu);
+    BlockMatrix next = X;
+    for (std::size_t j = 0; j < X.blocks.size(); ++j) {
+      const Eigen::MatrixXd& B = W.blocks[j];
+      if (p.blocks[j].kind == BlockKind::kDiagonal) {
+        next.blocks[j] += B.cwiseProduct(S.blocks[j]).cwiseProduct(B);
+      } else {
+        next.blocks[j] += B * S.blocks[j] * B;
+        next.blocks[j] = (0.5 * (next.blocks[j] + next.blocks[j].transpose())).eval();
+      }
+    }
+    const double r = (p.b - apply_A(p, next)).norm();
+    if (!(r < residual)) break;
+    X = std::move(next);
+    residual = r;
+  }
+  return X;
+}
+
 }  // namespace
 
 Side equality_side_shifted(const Problem& p, const BlockMatrix& X, Side failed,
@@ -78,16 +153,17 @@ Side equality_side_shifted(const Problem& p, const BlockMatrix& X, Side failed,
                                   to_string(r.status)));
       break;
     }
-    Side s = prove(shifted_back(p, point.X, epsilon));
+    Side s = prove(range_correction(p, shifted_back(p, point.X, epsilon), 1e-3 * scale_of(X)));
     if (s.status == BoundStatus::kFinite) {
-      s.reason = fmt::format("shifted re-solve, ε = {:.3g} (X = X' + ε·I, {}{}): {}", epsilon,
-                             to_string(r.status),
+      s.reason = fmt::format("shifted re-solve, ε = {:.3g} (X = X' + ε·I, re-solve {}{}): {}",
+                             epsilon, to_string(r.status),
                              attempt > 1 ? fmt::format(", attempt {}", attempt) : "", s.reason);
       return s;
     }
-    tried.push_back(fmt::format("ε = {:.3g} ({}): {}", epsilon, to_string(r.status),
+    tried.push_back(fmt::format("ε = {:.3g} (re-solve {}): X̃' + ε·I not proved, {}", epsilon,
+                                to_string(r.status),
                                 s.status == BoundStatus::kNoInteriorEqualityForm
-                                    ? fmt::format("shortfall {:.3g}", s.shortfall)
+                                    ? fmt::format("λmin short by {:.3g}", s.shortfall)
                                     : std::string(to_string(s.status))));
     if (s.status != BoundStatus::kNoInteriorEqualityForm) break;
   }

@@ -68,7 +68,7 @@ struct VerifyOptions {
   /// the scale of X̃, growing tenfold per attempt) supply the point X̃' + ε·I, which is then
   /// proved against the original data (docs/sdp-solver.md §8). 0: no re-solve. Their time
   /// counts in verify_seconds.
-  int max_shifted_resolves = 4;
+  int max_shifted_resolves = 3;
   /// The settings of those solves (on_iteration is not called).
   Settings settings;
 };
