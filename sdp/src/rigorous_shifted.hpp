@@ -7,10 +7,9 @@
 //
 // is solved again with the interior-point method. Its X̃' + ε·I is an approximate point of the
 // original problem whose smallest eigenvalue is ≈ ε; its residual is removed by a correction
-// in the range of the point (X̃ + W A*(μ) W, W ≈ X̃), which leaves that eigenvalue nearly
-// intact, and the ordinary proof (8.3)–(8.4) is
-// applied to it against the original data: the re-solve only supplies a better point, the
-// bound is the same rigorous one.
+// in the range of the point (X̂ + W A*(μ) W, W ≈ X̂), which leaves that eigenvalue nearly
+// intact, and the ordinary proof (8.3)–(8.4) is applied to it against the original data: the
+// re-solve only supplies a better point, the bound is the same rigorous one.
 #include <functional>
 #include <string>
 
