@@ -6,8 +6,11 @@
 #include <algorithm>
 #include <cmath>
 
-#include <Eigen/Cholesky>
+#include <optional>
 #include <vector>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 
 #include <fmt/core.h>
 
@@ -122,12 +125,76 @@ BlockMatrix range_correction(const Problem& p, BlockMatrix X, double delta) {
   return X;
 }
 
+// A constraint <A_i, X> = 0 with A_i ⪰ 0 or A_i ⪯ 0 and A_i ≠ 0 leaves the equality form no
+// interior: every feasible X ⪰ 0 has A_i X = 0, so it is singular, and so is every X ⪰ ε·I
+// shifted problem's point. (The gpp relaxations: <11ᵀ, X> = 0.) Found in floating point —
+// eigenvalues within 10⁻¹² of the block's largest entry — and used only to skip re-solves that
+// cannot succeed; the side stays infinite either way. A prefilter on the diagonal (a
+// semidefinite matrix with a zero diagonal entry has that row zero) leaves few to decompose.
+std::optional<Index> singular_face_constraint(const Problem& p) {
+  for (Index i = 0; i < p.num_constraints(); ++i) {
+    const SparseSymMatrix& A = p.A[static_cast<std::size_t>(i)];
+    if (p.b(i) != 0 || A.parts.empty()) continue;
+    int sign = 0;  // +1: all diagonals ≥ 0, −1: ≤ 0
+    bool candidate = true;
+    for (const auto& part : A.parts) {
+      const Index n = p.blocks[static_cast<std::size_t>(part.block)].size;
+      Eigen::VectorXd diag = Eigen::VectorXd::Zero(n);
+      std::vector<bool> row_used(static_cast<std::size_t>(n), false);
+      for (std::size_t e = 0; e < part.value.size(); ++e) {
+        if (part.row[e] == part.col[e]) {
+          diag(part.row[e]) = part.value[e];
+        } else {
+          row_used[static_cast<std::size_t>(part.row[e])] = true;
+          row_used[static_cast<std::size_t>(part.col[e])] = true;
+        }
+      }
+      for (Index r = 0; r < n && candidate; ++r) {
+        const double d = diag(r);
+        if (d == 0) {
+          candidate = !row_used[static_cast<std::size_t>(r)];
+          continue;
+        }
+        const int sd = d > 0 ? 1 : -1;
+        candidate = sign == 0 || sign == sd;
+        sign = sd;
+      }
+      if (!candidate) break;
+    }
+    if (!candidate || sign == 0) continue;
+    bool semidefinite = true;
+    for (const auto& part : A.parts) {
+      const Index n = p.blocks[static_cast<std::size_t>(part.block)].size;
+      if (p.blocks[static_cast<std::size_t>(part.block)].kind == BlockKind::kDiagonal) continue;
+      Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(n, n);
+      for (std::size_t e = 0; e < part.value.size(); ++e)
+        dense(part.row[e], part.col[e]) = dense(part.col[e], part.row[e]) = sign * part.value[e];
+      const double scale = dense.cwiseAbs().maxCoeff();
+      const double lmin =
+          Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(dense, Eigen::EigenvaluesOnly)
+              .eigenvalues()
+              .minCoeff();
+      semidefinite = semidefinite && lmin >= -1e-12 * scale;
+      if (!semidefinite) break;
+    }
+    if (semidefinite) return i;
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 Side equality_side_shifted(const Problem& p, const BlockMatrix& X, Side failed,
                            const EqualityProof& prove, const VerifyOptions& options) {
   if (failed.status != BoundStatus::kNoInteriorEqualityForm || options.max_shifted_resolves <= 0)
     return failed;
+  if (const std::optional<Index> i = singular_face_constraint(p)) {
+    failed.reason += fmt::format(
+        "; no shifted re-solve: constraint {} has b = 0 and a semidefinite matrix (floating-point "
+        "eigenvalues), so every feasible X is singular",
+        *i + 1);
+    return failed;
+  }
   Settings settings = options.settings;
   settings.on_iteration = nullptr;  // the re-solves are part of the verification: no log
   // ε·tr(Z*) is what the shift costs the bound (Z* the optimal slack, up to 10⁶ on the
@@ -166,6 +233,9 @@ Side equality_side_shifted(const Problem& p, const BlockMatrix& X, Side failed,
                                     ? fmt::format("λmin short by {:.3g}", s.shortfall)
                                     : std::string(to_string(s.status))));
     if (s.status != BoundStatus::kNoInteriorEqualityForm) break;
+    // A shifted problem without interior is what makes the solver stall: a larger ε only
+    // makes that worse (qap, hinf).
+    if (r.status == Status::kNumericalProblems) break;
   }
   std::string list;
   for (const auto& t : tried) list += (list.empty() ? "" : "; ") + t;

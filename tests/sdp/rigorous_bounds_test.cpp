@@ -305,8 +305,33 @@ TEST(RigorousBoundsTest, WithoutAnInteriorTheShiftedResolveFailsAndSaysSo) {
   const auto b = delaylmi::sdp::verify_bounds(p, result);
   EXPECT_EQ(b.upper_status, BoundStatus::kNoInteriorEqualityForm) << b.upper_reason;
   EXPECT_EQ(b.upper, kInf);
-  EXPECT_NE(b.upper_reason.find("shifted re-solves"), std::string::npos) << b.upper_reason;
+  // The constraint X11 = 0 (b = 0, E11 ⪰ 0) shows that there is no interior: no re-solve.
+  EXPECT_NE(b.upper_reason.find("no shifted re-solve: constraint 1"), std::string::npos)
+      << b.upper_reason;
   EXPECT_LE(b.lower, 1.0);
+}
+
+TEST(RigorousBoundsTest, WithoutAnInteriorShownByNoSingleConstraintTheReSolvesFail) {
+  // X11 = X22, X11 = X12, X11 + X22 = 2: the only feasible X is [[1, 1], [1, 1]], singular, and
+  // neither b = 0 constraint has a semidefinite matrix, so the re-solves are tried and fail.
+  Problem p;
+  p.blocks = {{BlockKind::kSymmetric, 2}};
+  p.C.add(0, 0, 0, 1);
+  p.A.resize(3);
+  p.A[0].add(0, 0, 0, 1);
+  p.A[0].add(0, 1, 1, -1);
+  p.A[1].add(0, 0, 0, 1);
+  p.A[1].add(0, 0, 1, -0.5);
+  p.A[2].add(0, 0, 0, 1);
+  p.A[2].add(0, 1, 1, 1);
+  p.b = (VectorXd(3) << 0, 0, 2).finished();
+  finish(p);
+  const auto result = delaylmi::sdp::solve(p);
+  const auto b = delaylmi::sdp::verify_bounds(p, result);
+  EXPECT_EQ(b.upper_status, BoundStatus::kNoInteriorEqualityForm) << b.upper_reason;
+  EXPECT_EQ(b.upper, kInf);
+  EXPECT_NE(b.upper_reason.find("shifted re-solves"), std::string::npos) << b.upper_reason;
+  EXPECT_LE(b.lower, 1.0 + 1e-6);  // p* = 1
 }
 
 TEST(RigorousBoundsTest, Control1IsBracketedOnBothSides) {
