@@ -18,6 +18,12 @@ import sys
 import tempfile
 
 
+# Documented errata of the SDPLIB table (tests/data/sdplib/README.md), as in
+# benchmarks/peers/run_peers.py: maxG51's printed optimum is wrong; csdp, sdpa and dsdp5 agree
+# on 4006.2555.
+REFERENCE_OVERRIDES = {"maxG51": "4.0062555e+03 (table: 4.003809e+03, wrong)"}
+
+
 def fmt(v, infinite):
     return infinite if v is None else f"{v:.9g}"
 
@@ -73,7 +79,8 @@ def main():
         solve, verify = j["solve_seconds"], j.get("verify_seconds", math.nan)
         ratio = verify / solve if solve > 0 else math.nan
         print(f"| {name} | {j['status']} | {fmt(lo, '-inf')} | {fmt(hi, 'inf')} | {'yes' if both else 'no'} | "
-              f"{row['optimal_obj'] or row['infeasible']} | {note} | {solve:.2f} | "
+              f"{REFERENCE_OVERRIDES.get(name) or row['optimal_obj'] or row['infeasible']} | "
+              f"{note} | {solve:.2f} | "
               f"{verify:.2f} | {ratio:.2f} |")
         sys.stdout.flush()
     print(f"\nboth bounds finite: {finite}")
