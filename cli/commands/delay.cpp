@@ -1,7 +1,7 @@
 // `delaylmi delay FILE.toml`: a linear system with one or several delays of the user's own — the
-// exact crossing delays and stability intervals (one delay), and the certified delay range (the
-// delay scale c of h_i = c·nominal_i for several delays) of each order of the Bessel–Legendre
-// hierarchy (docs/delay-systems.md).
+// exact crossing delays and stability intervals (one delay, or commensurate delays along the
+// ray), and the certified delay range (the delay scale c of h_i = c·nominal_i for several
+// delays) of each order of the Bessel–Legendre hierarchy (docs/delay-systems.md).
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -393,8 +393,8 @@ void register_delay(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "delay",
       "A linear system x' = A x + sum_i A_i x(t-h_i) from a TOML file: exact crossing delays "
-      "and stability intervals (one delay), certified delays (or delay scales) of the "
-      "Bessel-Legendre hierarchy");
+      "and stability intervals (one delay, or commensurate delays), certified delays (or delay "
+      "scales) of the Bessel-Legendre hierarchy");
   auto o = std::make_shared<Options>();
   cmd->add_option("FILE", o->file, "Problem file (.toml; [system], [analysis])")->required();
   cmd->add_option("--orders", o->orders, "Legendre orders N, e.g. 0,1,2 (default: the file's)")
