@@ -68,13 +68,17 @@ TEST_F(PlaceCliTest, ShortSynthesisJsonHasTheDocumentedKeys) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   EXPECT_TRUE(j["certified"].get<bool>());
-  // The final certificate is proved (docs/lmi-placement.md §3.5), with a proved margin that
-  // does not exceed the solver's μ by more than rounding.
+  // The final certificate is proved (docs/lmi-placement.md §3.5), with a proved margin: a
+  // lower bound of λmin(−Φ) and λmin(Ppos) at the point, so not above their computed values
+  // (beyond rounding). It is not bounded by the solver's μ = −t*: where t* is not exactly
+  // optimal, both LMIs can hold with more than μ.
   EXPECT_EQ(j["verdict"], "proved");
   EXPECT_TRUE(j["proved"].get<bool>());
   ASSERT_TRUE(j["proved_margin"].is_number()) << j["proved_margin"];
-  EXPECT_GT(j["proved_margin"].get<double>(), 0.0);
-  EXPECT_LE(j["proved_margin"].get<double>(), j["margin"].get<double>() * (1 + 1e-9));
+  const double proved_margin = j["proved_margin"].get<double>();
+  EXPECT_GT(proved_margin, 0.0);
+  EXPECT_LE(proved_margin, -j["max_eig_phi"].get<double>() * (1 + 1e-9));
+  EXPECT_LE(proved_margin, j["min_eig_ppos"].get<double>() * (1 + 1e-9));
   EXPECT_TRUE(j["certified_stable"].get<bool>());
   EXPECT_TRUE(j["stable"].get<bool>());
   EXPECT_EQ(j["stop_reason"], "alpha_goal");
