@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "support/flexarm_placement.hpp"
 #include "analysis/placement/bessel_legendre_analysis.hpp"
 #include "lmi/solve.hpp"
 #include "problems/flexarm/flexarm.hpp"
@@ -20,19 +21,8 @@ using Eigen::Index;
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
-const pl::ScaledModel& arm() {
-  static const pl::ScaledModel m = [] {
-    const auto data = problems::flexarm::builtin_data();
-    return pl::ScaledModel::build(problems::flexarm::model(data), problems::flexarm::delays(data));
-  }();
-  return m;
-}
-
-VectorXd published_gain(int test_case) {
-  const auto data = problems::flexarm::builtin_data();
-  const std::vector<double>& k = data.test_case(test_case).k;
-  return Eigen::Map<const VectorXd>(k.data(), static_cast<Index>(k.size()));
-}
+const pl::ScaledModel& arm() { return test::flexarm_model(); }
+VectorXd published_gain(int test_case) { return test::flexarm_gain(test_case); }
 
 const lmi::Constraint& constraint(const lmi::Problem& p, const std::string& name) {
   for (const lmi::Constraint& c : p.constraints()) {

@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include "support/flexarm_placement.hpp"
 #include "analysis/placement/bessel_legendre_analysis.hpp"
 #include "analysis/placement/synthesis.hpp"
 #include "analysis/receptance/assignment.hpp"
@@ -29,22 +30,8 @@ namespace {
 namespace pl = analysis::placement;
 using Eigen::VectorXd;
 
-const pl::ScaledModel& arm() {
-  static const pl::ScaledModel m = [] {
-    const auto data = problems::flexarm::builtin_data();
-    return pl::ScaledModel::build(problems::flexarm::model(data), problems::flexarm::delays(data));
-  }();
-  return m;
-}
-
-VectorXd gain(int test_case) {
-  if (test_case == 0) return VectorXd::Zero(4);
-  const auto data = problems::flexarm::builtin_data();
-  const std::vector<double>& k = data.test_case(test_case).k;
-  VectorXd out(static_cast<Eigen::Index>(k.size()));
-  for (Eigen::Index i = 0; i < out.size(); ++i) out(i) = k[static_cast<std::size_t>(i)];
-  return out;
-}
+const pl::ScaledModel& arm() { return test::flexarm_model(); }
+VectorXd gain(int test_case) { return test::flexarm_gain(test_case); }
 
 pl::AnalysisReport run(int test_case, int n1, int n2, double alpha = 0) {
   pl::AnalysisOptions o;
